@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(pdm VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Geometric discretization with orthogonal primal-dual meshes")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(PDM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PDM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(PDM_BUILD_EXAMPLES "Build the examples and the pdm tool" ON)
+option(PDM_WERROR "Treat warnings as errors in pdm's own code" ON)
+set(PDM_SANITIZE "" CACHE STRING "Sanitizers for pdm's targets, e.g. address,undefined")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+# --- dependencies (Debian packages; see scripts/install-deps.sh) -------------
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(PdmCholmod REQUIRED)
+
+# --- the library: header-only, one exported target ---------------------------
+add_library(pdm INTERFACE)
+add_library(pdm::pdm ALIAS pdm)
+target_include_directories(pdm INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(pdm INTERFACE cxx_std_20)
+target_link_libraries(pdm INTERFACE CGAL::CGAL Eigen3::Eigen TBB::tbb TBB::tbbmalloc Boost::boost pdm::cholmod)
+target_compile_definitions(pdm INTERFACE CGAL_LINKED_WITH_TBB)
+
+# Flags for pdm's own translation units (tests, benchmarks, tools), not for users.
+add_library(pdm_warnings INTERFACE)
+target_compile_options(pdm_warnings INTERFACE -Wall -Wextra $<$<BOOL:${PDM_WERROR}>:-Werror>)
+if(PDM_SANITIZE)
+  target_compile_options(pdm_warnings INTERFACE -fsanitize=${PDM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(pdm_warnings INTERFACE -fsanitize=${PDM_SANITIZE})
+endif()
+
+install(TARGETS pdm EXPORT pdmTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT pdmTargets NAMESPACE pdm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
+install(FILES cmake/FindPdmCholmod.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
+configure_package_config_file(cmake/pdmConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/pdmConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pdmConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pdmConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/pdmConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
+
+if(PDM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(PDM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PDM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

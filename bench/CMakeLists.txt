@@ -1,0 +1,13 @@
+find_package(benchmark REQUIRED)
+# One benchmark program per bench/*.cpp.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+find_library(PDM_VORO_LIBRARY voro++)
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pdm::pdm pdm_warnings benchmark::benchmark)
+  if(PDM_VORO_LIBRARY)
+    target_link_libraries(${name} PRIVATE ${PDM_VORO_LIBRARY})
+    target_include_directories(${name} SYSTEM PRIVATE /usr/include/voro++)
+  endif()
+endforeach()

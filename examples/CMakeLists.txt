@@ -1,0 +1,15 @@
+find_package(CLI11 REQUIRED)
+# The pdm command-line tool: one source file per subcommand in examples/pdm/.
+file(GLOB pdm_tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pdm/*.cpp)
+add_executable(pdm_tool ${pdm_tool_sources})
+set_target_properties(pdm_tool PROPERTIES OUTPUT_NAME pdm)
+target_link_libraries(pdm_tool PRIVATE pdm::pdm pdm_warnings CLI11::CLI11)
+install(TARGETS pdm_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Small programs a user copies (each one template instantiation).
+file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${example_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  target_link_libraries(example_${name} PRIVATE pdm::pdm pdm_warnings)
+endforeach()

@@ -1,0 +1,484 @@
+#pragma once
+// PowerDiagram<D>: the power diagram of weighted sites clipped to a domain,
+// with every measure of Chapter 2 (V_i, b_i, ∫|x-q_i|^2, A_ij, b_ij, l_ij and
+// the boundary part V_i ∩ ∂Ω). Models MovableComplex and EmbeddedComplex.
+//
+// Construction (exact up to rounding, any D):
+//  1. the regular triangulation of the sites (CGAL 2D/3D/dD);
+//  2. clipping by ghost sites: for a convex domain, the mirror image of q_i
+//     across a bounding hyperplane has, for every x of Ω, a power distance no
+//     smaller than q_i's, and exactly bisects along that hyperplane; so adding
+//     the mirrors of the sites whose cells cross each hyperplane turns cell i
+//     into V_i ∩ Ω exactly. For a periodic box, translated copies play that
+//     role (added until they provably cover every cell, whatever the weights);
+//  3. the measures, by the flag decomposition of core/flag_measures.hpp, one
+//     independent task per site (TBB), in a canonical order, so results are
+//     bitwise independent of the number of threads.
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <limits>
+#include <span>
+#include <variant>
+
+#include "pdm/core/concepts.hpp"
+#include "pdm/core/flag_measures.hpp"
+#include "pdm/domain/any_domain.hpp"
+#include "pdm/power/regular_triangulation.hpp"
+
+namespace pdm {
+
+template <int D, class Traits = EpickTraits<D>>
+class PowerDiagram {
+ public:
+  static constexpr int dimension = D;
+  using Scalar = typename Traits::Scalar;
+  using Point = Vec<D, Scalar>;
+  using FacetType = Facet<D, Scalar>;
+
+  template <class Dom>
+    requires std::constructible_from<AnyDomain<D>, Dom>
+  PowerDiagram(const Dom& domain, std::span<const Point> sites, std::span<const Scalar> weights = {})
+      : domain_(domain) {
+    set_sites(sites);
+    if (weights.empty())
+      weights_.assign(sites.size(), Scalar(0));
+    else
+      set_weights(weights);
+    update();
+  }
+  template <class Dom>
+    requires std::constructible_from<AnyDomain<D>, Dom>
+  PowerDiagram(const Dom& domain, const PointList<D, Scalar>& sites, const std::vector<Scalar>& weights = {})
+      : PowerDiagram(domain, std::span<const Point>(sites), std::span<const Scalar>(weights)) {}
+
+  // ---- Complex ------------------------------------------------------------
+  Index size() const { return Index(sites_.size()); }
+  const Point& site(Index i) const { return sites_[i]; }
+  Scalar weight(Index i) const { return weights_[i]; }
+  Scalar volume(Index i) const { return volume_[i]; }
+  bool is_hidden(Index i) const { return hidden_[i] != 0; }
+  std::span<const FacetType> facets() const { return facets_; }
+  // ---- EmbeddedComplex ----------------------------------------------------
+  /// b_i; NaN for a hidden site.
+  const Point& centroid(Index i) const { return centroid_[i]; }
+  /// ∫_{V_i} |x - q_i|^2 dx.
+  Scalar second_moment(Index i) const { return second_moment_[i]; }
+  /// Measure of V_i ∩ ∂Ω.
+  Scalar boundary_area(Index i) const { return boundary_area_[i]; }
+  /// Centroid of V_i ∩ ∂Ω (NaN when the cell does not touch ∂Ω).
+  const Point& boundary_centroid(Index i) const { return boundary_centroid_[i]; }
+  /// ∫_{V_i ∩ ∂Ω} n dx (outward normal n); Σ_j A_ij (q_j-q_i)/l_ij + this = 0.
+  const Point& boundary_normal_integral(Index i) const { return boundary_normal_[i]; }
+  /// Number of sites sharing with i a facet of positive measure.
+  Index neighbour_count(Index i) const { return neighbour_count_[i]; }
+
+  const AnyDomain<D>& domain() const { return domain_; }
+  std::span<const Point> sites() const { return sites_; }
+  std::span<const Scalar> weights() const { return weights_; }
+  std::span<const Scalar> volumes() const { return volume_; }
+  Scalar domain_volume() const { return std::visit([](const auto& d) { return Scalar(d.volume()); }, domain_); }
+
+  // ---- MutableComplex / MovableComplex --------------------------------------
+  void set_weights(std::span<const Scalar> w) {
+    if (w.size() != sites_.size())
+      throw invalid_input("PowerDiagram: " + std::to_string(w.size()) + " weights for " +
+                          std::to_string(sites_.size()) + " sites");
+    for (std::size_t i = 0; i < w.size(); ++i)
+      if (!std::isfinite(w[i])) throw invalid_input("PowerDiagram: weight " + std::to_string(i) + " is not finite");
+    weights_.assign(w.begin(), w.end());
+  }
+  void set_sites(std::span<const Point> q) {
+    validate_sites(q);
+    sites_.assign(q.begin(), q.end());
+    if (weights_.size() != sites_.size()) weights_.assign(sites_.size(), Scalar(0));
+  }
+  /// Recomputes the diagram and all measures for the current sites and weights.
+  void update() {
+    build_triangulation();
+    compute_measures();
+  }
+
+  /// Visits the signed orthoschemes whose sum is cell i (before non-convex
+  /// clipping): visit(const Flag<D, D>&); flag.neighbour >= size() marks a ghost
+  /// (the facet lies on ∂Ω, or is a periodic image: see ghost_origin).
+  /// Integrals over the cell of any function are the signed sums over these.
+  template <class Visit>
+  void for_each_cell_simplex(Index i, Visit&& visit) const {
+    if (hidden_[i]) return;
+    for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k)
+      visit_flags<D, D, Scalar>(i, cells_.cells[incidence_[k]], points_, point_weights_, visit);
+  }
+  /// For a ghost index g >= size(): the real site it copies (periodic) or -1 (mirror).
+  Index ghost_origin(Index g) const { return origin_[g]; }
+  /// Position of any point of the extended triangulation (site or ghost).
+  const Point& extended_point(Index g) const { return points_[g]; }
+
+  /// 2D only: the cell of site i as a counter-clockwise polygon before any
+  /// non-convex clipping; `labels[k]` is the site (or ghost, >= size()) across
+  /// the edge from vertex k to vertex k+1. Empty for hidden sites.
+  std::pair<std::vector<Point>, std::vector<Index>> cell_polygon(Index i) const
+    requires(D == 2)
+  {
+    return convex_cell_polygon(i);
+  }
+
+ private:
+  // ------------------------------------------------------------- validation
+  void validate_sites(std::span<const Point> q) const {
+    if (q.empty()) throw invalid_input("PowerDiagram: no sites");
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (!is_finite(q[i])) throw invalid_input("PowerDiagram: site " + std::to_string(i) + " has a non-finite coordinate");
+      std::visit([&](const auto& d) { check_inside(d, q[i], i); }, domain_);
+    }
+    std::vector<std::size_t> order(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) order[i] = i;
+    auto less = [&](std::size_t a, std::size_t b) {
+      return std::lexicographical_compare(q[a].data(), q[a].data() + D, q[b].data(), q[b].data() + D);
+    };
+    std::sort(order.begin(), order.end(), less);
+    for (std::size_t k = 1; k < order.size(); ++k)
+      if (q[order[k]] == q[order[k - 1]])
+        throw invalid_input("PowerDiagram: sites " + std::to_string(std::min(order[k], order[k - 1])) + " and " +
+                            std::to_string(std::max(order[k], order[k - 1])) + " coincide at " + to_string(q[order[k]]));
+  }
+  template <class Dom>
+  static void check_inside(const Dom& d, const Point& x, std::size_t i) {
+    if constexpr (Dom::is_periodic) {
+      if (!d.contains(x))
+        throw invalid_input("PowerDiagram: site " + std::to_string(i) + " at " + to_string(x) +
+                            " is outside the periodic box [lower, lower + period)");
+    } else {
+      if (!d.contains(x))
+        throw invalid_input("PowerDiagram: site " + std::to_string(i) + " at " + to_string(x) + " is outside the domain");
+      // A site on a bounding hyperplane coincides with its own mirror image.
+      for (const auto& h : d.halfspaces())
+        if (!(h.signed_distance(x) < 0))
+          throw invalid_input("PowerDiagram: site " + std::to_string(i) + " at " + to_string(x) +
+                              " lies on the boundary of the domain; sites must be strictly inside");
+    }
+  }
+
+  // ---------------------------------------------------------- triangulation
+  bool parallel() const { return tbb::this_task_arena::max_concurrency() > 1; }
+
+  void build_triangulation() {
+    const Index n = size();
+    points_.assign(sites_.begin(), sites_.end());
+    point_weights_ = weights_;
+    origin_.resize(n);
+    for (Index i = 0; i < n; ++i) origin_[i] = i;
+    rt_.clear();
+    rt_.insert(std::span<const Point>(points_), std::span<const Scalar>(point_weights_), 0, parallel());
+    rt_.extract(cells_, n);
+    build_incidence();
+    std::visit([&](const auto& d) { add_ghosts(d); }, domain_);
+  }
+
+  void add_ghost(const Point& p, Scalar w, Index origin) {
+    points_.push_back(p);
+    point_weights_.push_back(w);
+    origin_.push_back(origin);
+  }
+  void insert_ghosts_from(Index first) {
+    const Index total = Index(points_.size());
+    rt_.insert(std::span<const Point>(points_).subspan(first), std::span<const Scalar>(point_weights_).subspan(first),
+               first, parallel());
+    rt_.extract(cells_, total);
+    build_incidence();
+  }
+
+  /// Convex domains: mirrors across the hyperplanes each cell crosses.
+  template <class Dom>
+    requires(!Dom::is_periodic)
+  void add_ghosts(const Dom& d) {
+    const Index n = size();
+    const auto planes = d.halfspaces();
+    const Scalar tol = Scalar(1e-12) * (d.upper() - d.lower()).norm();
+    for (Index i = 0; i < n; ++i) {
+      if (!cells_.present[i]) continue;
+      const bool all = cells_.on_hull[i] || cells_.dimension < D;
+      std::vector<char> crossed(planes.size(), all ? 1 : 0);
+      if (!all)
+        for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k) {
+          const Point c = weighted_circumcenter<D, D, Scalar>(cells_.cells[incidence_[k]], points_, point_weights_);
+          for (std::size_t p = 0; p < planes.size(); ++p)
+            if (planes[p].signed_distance(c) > -tol) crossed[p] = 1;
+        }
+      for (std::size_t p = 0; p < planes.size(); ++p)
+        if (crossed[p]) add_ghost(planes[p].reflect(sites_[i]), weights_[i], -1);
+    }
+    insert_ghosts_from(n);
+  }
+
+  /// Periodic box: translated copies within a margin that grows until every
+  /// power ball of a real site's cell provably contains no missing copy:
+  /// a copy at distance >= d from a vertex c has power >= d^2 - w_max, so
+  /// d^2 >= |c - q_i|^2 - w_i + w_max suffices.
+  template <class Dom>
+    requires(Dom::is_periodic)
+  void add_ghosts(const Dom& d) {
+    const Index n = size();
+    const Point L = d.period(), lo = d.lower(), hi = d.upper();
+    const Scalar w_max = *std::max_element(weights_.begin(), weights_.end());
+    const Scalar w_min = *std::min_element(weights_.begin(), weights_.end());
+    Scalar margin = Scalar(2.5) * std::pow(d.volume() / Scalar(n), Scalar(1) / D) + std::sqrt(w_max - w_min);
+    margin = std::min(margin, L.maxCoeff());
+    Scalar added_margin = 0;  // copies within this margin are already inserted
+    const Scalar max_margin = Scalar(2) * L.maxCoeff();
+    for (;;) {
+      const Index first = Index(points_.size());
+      const int reach = int(std::ceil(margin / L.minCoeff()));
+      std::array<int, D> z;
+      z.fill(-reach);
+      for (;;) {
+        Point t;
+        bool zero = true;
+        for (int k = 0; k < D; ++k) {
+          t[k] = z[k] * L[k];
+          zero = zero && z[k] == 0;
+        }
+        if (!zero)
+          for (Index i = 0; i < n; ++i) {
+            const Point y = sites_[i] + t;
+            auto dist_out = [&](Scalar m) {  // distance from y to the outside of the box grown by m
+              Scalar dd = std::numeric_limits<Scalar>::max();
+              for (int k = 0; k < D; ++k) dd = std::min({dd, y[k] - (lo[k] - m), (hi[k] + m) - y[k]});
+              return dd;
+            };
+            if (dist_out(margin) >= 0 && dist_out(added_margin) < 0 ) add_ghost(y, weights_[i], i);
+          }
+        int k = 0;
+        while (k < D && ++z[k] > reach) z[k++] = -reach;
+        if (k == D) break;
+      }
+      added_margin = margin;
+      insert_ghosts_from(first);
+      if (periodic_copies_cover(lo, hi, margin, w_max)) return;
+      if (margin >= max_margin)
+        throw numerical_error("PowerDiagram: periodic copies within twice the period do not cover every cell; "
+                              "the weights are too spread for a periodic power diagram with non-empty cells");
+      margin = std::min(Scalar(2) * margin, max_margin);
+    }
+  }
+  bool periodic_copies_cover(const Point& lo, const Point& hi, Scalar margin, Scalar w_max) const {
+    if (cells_.dimension < D) return false;
+    for (Index i = 0; i < size(); ++i) {
+      if (!cells_.present[i]) continue;
+      if (cells_.on_hull[i]) return false;
+      for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k) {
+        const Point c = weighted_circumcenter<D, D, Scalar>(cells_.cells[incidence_[k]], points_, point_weights_);
+        Scalar dd = std::numeric_limits<Scalar>::max();
+        for (int m = 0; m < D; ++m) dd = std::min({dd, c[m] - (lo[m] - margin), (hi[m] + margin) - c[m]});
+        if (dd <= 0 || dd * dd < (c - sites_[i]).squaredNorm() - weights_[i] + w_max) return false;
+      }
+    }
+    return true;
+  }
+
+  /// vertex -> incident cells, for the real sites, each list in canonical order.
+  void build_incidence() {
+    const Index n = size();
+    incidence_begin_.assign(n + 1, 0);
+    for (const auto& c : cells_.cells)
+      for (Index v : c)
+        if (v < n) ++incidence_begin_[v + 1];
+    for (Index i = 0; i < n; ++i) incidence_begin_[i + 1] += incidence_begin_[i];
+    incidence_.resize(incidence_begin_[n]);
+    std::vector<Index> fill(incidence_begin_.begin(), incidence_begin_.end() - 1);
+    for (Index c = 0; c < Index(cells_.cells.size()); ++c)
+      for (Index v : cells_.cells[c])
+        if (v < n) incidence_[fill[v]++] = c;
+    // Canonical order: by vertex tuple (CGAL's cell order may depend on threads).
+    tbb::parallel_for(Index(0), n, [&](Index i) {
+      std::sort(incidence_.begin() + incidence_begin_[i], incidence_.begin() + incidence_begin_[i + 1],
+                [&](Index a, Index b) { return cells_.cells[a] < cells_.cells[b]; });
+    });
+  }
+
+  // --------------------------------------------------------------- measures
+  void compute_measures() {
+    const Index n = size();
+    const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+    volume_.assign(n, 0);
+    second_moment_.assign(n, 0);
+    boundary_area_.assign(n, 0);
+    hidden_.assign(n, 0);
+    neighbour_count_.assign(n, 0);
+    centroid_.assign(n, Point::Constant(nan));
+    boundary_centroid_.assign(n, Point::Constant(nan));
+    boundary_normal_.assign(n, Point::Zero());
+
+    constexpr Index grain = 256;
+    const Index chunks = (n + grain - 1) / grain;
+    std::vector<std::vector<FacetType>> chunk_facets(chunks);
+    tbb::parallel_for(Index(0), chunks, [&](Index chunk) {
+      CellAccumulator<D, Scalar> acc;
+      auto& out = chunk_facets[chunk];
+      for (Index i = chunk * grain; i < std::min(n, (chunk + 1) * grain); ++i) measure_cell(i, acc, out);
+    });
+    facets_.clear();
+    std::size_t total = 0;
+    for (const auto& c : chunk_facets) total += c.size();
+    facets_.reserve(total);
+    for (const auto& c : chunk_facets) facets_.insert(facets_.end(), c.begin(), c.end());
+    std::visit([&](const auto& d) { clip_to_domain(d); }, domain_);
+  }
+
+  void measure_cell(Index i, CellAccumulator<D, Scalar>& acc, std::vector<FacetType>& out) {
+    const Index n = size();
+    if (!cells_.present[i]) {
+      hidden_[i] = 1;
+      return;
+    }
+    if (cells_.on_hull[i])
+      throw numerical_error("PowerDiagram: site " + std::to_string(i) + " has an unbounded clipped cell (internal error)");
+    acc.reset();
+    for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k)
+      accumulate_flags<D, D, Scalar>(i, cells_.cells[incidence_[k]], points_, point_weights_, acc);
+    volume_[i] = acc.volume;
+    second_moment_[i] = acc.second_moment;
+    centroid_[i] = acc.moment / acc.volume;
+    const Scalar area_tol = Scalar(1e-12) * std::pow(std::abs(acc.volume), Scalar(D - 1) / D);
+    Scalar b_area = 0;
+    Point b_moment = Point::Zero(), b_normal = Point::Zero();
+    const std::size_t first = out.size();
+    for (const auto& f : acc.facets) {
+      const Point qj = points_[f.j];
+      const Point diff = qj - sites_[i];
+      const Scalar l = diff.norm();
+      const Index o = origin_[f.j];
+      if (o < 0) {  // mirror ghost: this facet lies on ∂Ω
+        b_area += f.area;
+        b_moment += f.moment;
+        b_normal += f.area * diff / l;
+        continue;
+      }
+      if (std::abs(f.area) > area_tol) ++neighbour_count_[i];
+      const Point shift = qj - sites_[o];
+      const bool mine = o > i || (o == i && std::lexicographical_compare(Point::Zero().eval().data(),
+                                                                       Point::Zero().eval().data() + D,
+                                                                       shift.data(), shift.data() + D));
+      if (!mine) continue;
+      FacetType facet;
+      facet.i = i;
+      facet.j = o;
+      facet.area = f.area;
+      facet.length = l;
+      facet.centroid = f.area != 0 ? Point(f.moment / f.area) : Point(sites_[i] + diff / 2);
+      facet.shift = shift;
+      out.push_back(facet);
+    }
+    (void)n;
+    std::sort(out.begin() + first, out.end(), [](const FacetType& a, const FacetType& b) {
+      if (a.j != b.j) return a.j < b.j;
+      return std::lexicographical_compare(a.shift.data(), a.shift.data() + D, b.shift.data(), b.shift.data() + D);
+    });
+    boundary_area_[i] = b_area;
+    boundary_normal_[i] = b_normal;
+    if (b_area != 0) boundary_centroid_[i] = b_moment / b_area;
+  }
+
+  template <class Dom>
+  void clip_to_domain(const Dom& d) {
+    if constexpr (requires { d.clip_cell_measures(Point(), std::vector<Point>(), std::vector<Index>()); }) {
+      clip_cells_nonconvex(d);
+    }
+  }
+
+  /// Non-convex domains (Polygon2): intersect every bounding-box-clipped cell
+  /// with the domain and recompute its measures from the pieces.
+  template <class Dom>
+  void clip_cells_nonconvex(const Dom& d)
+    requires(D == 2)
+  {
+    const Index n = size();
+    std::vector<std::vector<FacetType>> per_site(n);
+    tbb::parallel_for(Index(0), n, [&](Index i) {
+      if (hidden_[i]) return;
+      auto [poly, labels] = convex_cell_polygon(i);
+      const auto m = d.clip_cell_measures(sites_[i], poly, labels);
+      volume_[i] = m.area;
+      second_moment_[i] = m.second_moment;
+      centroid_[i] = m.area > 0 ? Point(m.moment / m.area) : Point::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+      boundary_area_[i] = m.boundary_length;
+      boundary_normal_[i] = m.boundary_normal;
+      boundary_centroid_[i] = m.boundary_length > 0 ? Point(m.boundary_moment / m.boundary_length)
+                                                    : Point::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+      neighbour_count_[i] = 0;
+      for (const auto& s : m.segments) {
+        if (s.label < 0 || s.label >= n) continue;
+        if (s.length > 0) ++neighbour_count_[i];
+        if (s.label < i) continue;
+        FacetType f;
+        f.i = i;
+        f.j = s.label;
+        f.area = s.length;
+        f.length = (sites_[s.label] - sites_[i]).norm();
+        f.centroid = s.moment / s.length;
+        f.shift = Point::Zero();
+        per_site[i].push_back(f);
+      }
+    });
+    facets_.clear();
+    for (auto& v : per_site) facets_.insert(facets_.end(), v.begin(), v.end());
+  }
+  template <class Dom>
+  void clip_cells_nonconvex(const Dom&)
+    requires(D != 2)
+  {}
+
+  std::pair<std::vector<Point>, std::vector<Index>> convex_cell_polygon(Index i) const {
+    std::vector<Point> poly;
+    std::vector<Index> labels;
+    if (i < 0 || i >= size() || hidden_[i]) return {poly, labels};
+    // Each incident triangle (i, a, b), oriented counter-clockwise, hands over
+    // to the next one across edge (i, b).
+    struct Step { Index a, b; Point c; };
+    std::vector<Step> steps;
+    for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k) {
+      const auto& t = cells_.cells[incidence_[k]];
+      Index a = -1, b = -1;
+      for (Index v : t)
+        if (v != i) (a < 0 ? a : b) = v;
+      const Point u = points_[a] - sites_[i], w = points_[b] - sites_[i];
+      if (orientation_2(sites_[i], points_[a], points_[b]) < 0) std::swap(a, b);
+      (void)u; (void)w;
+      steps.push_back({a, b, weighted_circumcenter<2, 2, Scalar>(t, points_, point_weights_)});
+    }
+    if (steps.empty()) return {poly, labels};
+    Index a = steps.front().a;
+    for (std::size_t count = 0; count < steps.size(); ++count) {
+      auto it = std::find_if(steps.begin(), steps.end(), [&](const Step& s) { return s.a == a; });
+      if (it == steps.end()) throw numerical_error("PowerDiagram: cell " + std::to_string(i) + " is not closed (internal error)");
+      poly.push_back(it->c);
+      labels.push_back(it->b);
+      a = it->b;
+    }
+    return {poly, labels};
+  }
+  static int orientation_2(const Point& p, const Point& q, const Point& r) {
+    return CGAL::orientation(CGAL::Epick::Point_2(p[0], p[1]), CGAL::Epick::Point_2(q[0], q[1]),
+                             CGAL::Epick::Point_2(r[0], r[1]));
+  }
+
+  AnyDomain<D> domain_;
+  PointList<D, Scalar> sites_;
+  std::vector<Scalar> weights_;
+  // sites followed by ghosts; origin_[k] = real site a ghost copies, -1 for mirrors
+  PointList<D, Scalar> points_;
+  std::vector<Scalar> point_weights_;
+  std::vector<Index> origin_;
+  RegularTriangulation<D, Traits> rt_;
+  TriangulationCells<D> cells_;
+  std::vector<Index> incidence_begin_, incidence_;
+  // results
+  std::vector<Scalar> volume_, second_moment_, boundary_area_;
+  PointList<D, Scalar> centroid_, boundary_centroid_, boundary_normal_;
+  std::vector<char> hidden_;
+  std::vector<Index> neighbour_count_;
+  std::vector<FacetType> facets_;
+};
+
+}  // namespace pdm

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per include/pdm/ folder: tests/<folder>/*.cpp.
+# Fewer, larger executables keep CGAL's compile time in check; a shared
+# precompiled header carries CGAL, Eigen and TBB.
+add_library(pdm_test_pch OBJECT pch_anchor.cpp)
+target_link_libraries(pdm_test_pch PUBLIC pdm::pdm pdm_warnings GTest::gtest)
+target_precompile_headers(pdm_test_pch PUBLIC pch.hpp)
+
+function(pdm_add_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target test_${folder})
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE pdm::pdm pdm_warnings GTest::gtest_main ${ARGN})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_precompile_headers(${target} REUSE_FROM pdm_test_pch)
+  target_compile_definitions(${target} PRIVATE PDM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             PDM_TOOL="$<TARGET_FILE_DIR:pdm_tool>/pdm")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(folder core power operators solvers density sampling surface io)
+  pdm_add_test_folder(${folder})
+endforeach()
+
+add_subdirectory(consumer)

@@ -1,0 +1,9 @@
+# Installs pdm into a temporary prefix and builds a tiny consumer project
+# against it with find_package(pdm) + target_link_libraries(app pdm::pdm).
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND}
+    -DPDM_SOURCE=${PROJECT_SOURCE_DIR}
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(pdm_consumer LANGUAGES CXX)
+find_package(pdm REQUIRED)
+add_executable(app main.cpp)
+target_link_libraries(app PRIVATE pdm::pdm)
