@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+
+#include "pdm/sampling/point_set_analysis.hpp"
+
+namespace {
+
+pdm::PointList<2> white_noise(std::size_t n, unsigned seed) {
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  pdm::PointList<2> p(n);
+  for (auto& x : p) x = {u(g), u(g)};
+  return p;
+}
+
+// Brute-force nearest neighbour distances (periodic minimum image).
+std::vector<double> brute_nn(const pdm::PointList<2>& p, bool periodic) {
+  std::vector<double> nn(p.size(), 1e300);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      if (i == j) continue;
+      pdm::Vec<2> d = p[j] - p[i];
+      if (periodic)
+        for (int k = 0; k < 2; ++k) d[k] -= std::round(d[k]);
+      nn[i] = std::min(nn[i], d.norm());
+    }
+  return nn;
+}
+
+}  // namespace
+
+TEST(PointSetAnalysis, NearestNeighboursMatchBruteForce) {
+  for (bool periodic : {true, false})
+    for (std::size_t n : {2u, 3u, 17u, 500u}) {
+      const auto p = white_noise(n, 7 + n);
+      const auto nn = brute_nn(p, periodic);
+      const auto s = pdm::nearest_neighbour_stats(p, periodic);
+      double mn = 1e300, mean = 0;
+      for (double d : nn) mn = std::min(mn, d), mean += d;
+      mean /= double(n);
+      EXPECT_DOUBLE_EQ(s.min_distance, mn) << n << " periodic " << periodic;
+      EXPECT_NEAR(s.mean_distance, mean, 1e-15) << n;
+      EXPECT_DOUBLE_EQ(s.d_hex, std::sqrt(2 / (std::sqrt(3.0) * double(n))));
+    }
+}
+
+TEST(PointSetAnalysis, StaggeredLatticeDistances) {
+  // Rows of M points spaced 1/M, R rows spaced 1/R, odd rows offset by 1/(2M):
+  // nearest neighbours at min(1/M, sqrt(1/(2M)^2 + 1/R^2)) for every point.
+  const int M = 20, R = 24;
+  pdm::PointList<2> p;
+  for (int r = 0; r < R; ++r)
+    for (int c = 0; c < M; ++c) p.push_back({(c + 0.5 * (r % 2) + 0.25) / M, (r + 0.5) / R});
+  const double expected = std::min(1.0 / M, std::hypot(0.5 / M, 1.0 / R));
+  const auto s = pdm::nearest_neighbour_stats(p, true);
+  EXPECT_NEAR(s.min_distance, expected, 1e-14);
+  EXPECT_NEAR(s.mean_distance, expected, 1e-14);
+  EXPECT_NEAR(s.delta_min, expected / std::sqrt(2 / (std::sqrt(3.0) * M * R)), 1e-12);
+  // Jitter by at most eps moves each distance by at most 2 eps.
+  std::mt19937 g(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double eps = 0.05 / M;
+  for (auto& x : p) x += pdm::Vec<2>(u(g), u(g)) * eps / std::sqrt(2.0);
+  const auto j = pdm::nearest_neighbour_stats(p, true);
+  EXPECT_GE(j.min_distance, expected - 2 * eps);
+  EXPECT_LE(j.min_distance, expected + 2 * eps);
+}
+
+TEST(PointSetAnalysis, PeriodogramMatchesDirectSum) {
+  const auto p = white_noise(37, 11);
+  const int K = 6;
+  const auto P = pdm::periodogram(p, K);
+  for (int ky = -K; ky <= K; ++ky)
+    for (int kx = -K; kx <= K; ++kx) {
+      std::complex<double> s = 0;
+      for (const auto& x : p) s += std::exp(std::complex<double>(0, -2 * std::numbers::pi * (kx * x[0] + ky * x[1])));
+      EXPECT_NEAR(P.at(kx, ky), std::norm(s) / 37.0, 1e-9) << kx << " " << ky;
+    }
+  EXPECT_NEAR(P.at(0, 0), 37.0, 1e-9);  // DC term equals N
+}
+
+TEST(PointSetAnalysis, GridPeriodogramIsADiracComb) {
+  // x = (a/M, b/M): P(k) = N when k ≡ 0 (mod M), else 0.
+  const int M = 8;
+  pdm::PointList<2> p;
+  for (int a = 0; a < M; ++a)
+    for (int b = 0; b < M; ++b) p.push_back({double(a) / M, double(b) / M});
+  const auto P = pdm::periodogram(p, 2 * M);
+  for (int ky = -2 * M; ky <= 2 * M; ++ky)
+    for (int kx = -2 * M; kx <= 2 * M; ++kx) {
+      const bool on = kx % M == 0 && ky % M == 0;
+      EXPECT_NEAR(P.at(kx, ky), on ? double(M * M) : 0.0, 1e-9) << kx << " " << ky;
+    }
+}
+
+TEST(PointSetAnalysis, WhiteNoiseHasFlatSpectrumAndNoAnisotropy) {
+  // For N uniform points, E[P(k)] = 1 for k != 0 and P is ~exponential, so the
+  // annulus variance equals the squared mean: 0 dB anisotropy on average.
+  const auto p = white_noise(2000, 5);
+  const auto P = pdm::periodogram(p, 40);
+  const auto r = pdm::radial_spectrum(P);
+  double mean_power = 0, mean_aniso = 0;
+  int cnt = 0;
+  for (std::size_t f = 0; f < r.power.size(); ++f) {
+    if (r.frequency[f] < 10) continue;  // annuli with enough samples
+    mean_power += r.power[f];
+    mean_aniso += r.anisotropy_db[f];
+    ++cnt;
+  }
+  mean_power /= cnt;
+  mean_aniso /= cnt;
+  EXPECT_NEAR(mean_power, 1.0, 0.05);
+  EXPECT_NEAR(mean_aniso, 0.0, 0.5);
+}
+
+TEST(PointSetAnalysis, RejectsBadInput) {
+  pdm::PointList<2> p = {{0.5, 0.5}, {1.0, 0.2}};
+  try {
+    pdm::periodogram(p, 4);
+    FAIL();
+  } catch (const pdm::invalid_input& e) {
+    EXPECT_NE(std::string(e.what()).find("point 1"), std::string::npos);
+  }
+  EXPECT_THROW(pdm::nearest_neighbour_stats(pdm::PointList<2>{{0.5, 0.5}}), pdm::invalid_input);
+  EXPECT_THROW(pdm::periodogram(pdm::PointList<2>{}, 4), pdm::invalid_input);
+  EXPECT_THROW(pdm::periodogram(pdm::PointList<2>{{0.1, 0.1}}, 0), pdm::invalid_input);
+}
