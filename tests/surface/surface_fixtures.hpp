@@ -44,6 +44,10 @@ inline pdm::SurfaceMesh<> grid_mesh(int nx, int ny, double jitter = 0, unsigned 
         f.push_back({b, c, d});
       }
     }
+  for (const auto& t : f) {  // a valid planar embedding: no folded triangle
+    const V3 n = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+    if (!(n[2] > 0)) throw std::runtime_error("grid_mesh: jitter folds a triangle; use a smaller jitter");
+  }
   return pdm::SurfaceMesh<>(std::move(p), std::move(f));
 }
 

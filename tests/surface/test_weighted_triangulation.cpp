@@ -20,7 +20,7 @@ struct Case {
 
 std::vector<Case> cases() {
   std::vector<Case> out;
-  auto grid = grid_mesh(7, 6, 0.35, 3);
+  auto grid = grid_mesh(7, 6, 0.25, 3);
   auto sphere = icosphere(2, 0.1, 5);
   const double lg = min_edge_length(grid), ls = min_edge_length(sphere);
   // weights far outside (6.2) too: the closed forms hold for any weights
@@ -134,7 +134,7 @@ TEST(WeightedTriangulation, DualEdgesAreOrthogonalToPrimalEdges) {
 // On a planar mesh the dual edge is the straight segment c_ijk c_imj: its
 // signed length is A_ij and its midpoint is Facet::centroid.
 TEST(WeightedTriangulation, PlanarDualEdgeIsTheSegmentBetweenDualVertices) {
-  auto grid = grid_mesh(6, 6, 0.3, 21);
+  auto grid = grid_mesh(6, 6, 0.25, 21);
   const double l = min_edge_length(grid);
   WT wt(grid, random_weights(grid.num_vertices(), 2 * l * l, 22));
   const auto& m = wt.mesh();
