@@ -1,9 +1,12 @@
 find_package(CLI11 REQUIRED)
+# Cairo (Debian: libcairo2-dev) draws the pictures of `pdm diagram`.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo-png)
 # The pdm command-line tool: one source file per subcommand in examples/pdm/.
 file(GLOB pdm_tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pdm/*.cpp)
 add_executable(pdm_tool ${pdm_tool_sources})
 set_target_properties(pdm_tool PROPERTIES OUTPUT_NAME pdm)
-target_link_libraries(pdm_tool PRIVATE pdm::pdm pdm_warnings CLI11::CLI11)
+target_link_libraries(pdm_tool PRIVATE pdm::pdm pdm_warnings CLI11::CLI11 PkgConfig::CAIRO)
 install(TARGETS pdm_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Small programs a user copies (each one template instantiation).
