@@ -1,0 +1,95 @@
+#pragma once
+// What density integration needs from a complex beyond the Complex concept:
+// the cell geometry itself. PowerDiagram<D> provides it as
+//   for_each_cell_simplex(i, visit)  the signed orthoschemes (p_0 = q_i, ..., p_D)
+//                                    whose signed sum is cell i (any D), and
+//   cell_polygon(i)                  (2D) the cell as a counter-clockwise polygon,
+// each piece labelled with the extended index g of the site across it (a real
+// site, or a ghost: a mirror image for ∂Ω, a periodic copy). FacetLocator maps
+// (i, g) back to the facet of c.facets() it lies on.
+#include <algorithm>
+#include <limits>
+#include <vector>
+
+#include "pdm/core/concepts.hpp"
+#include "pdm/core/flag_measures.hpp"
+
+namespace pdm {
+
+template <class C>
+concept SimplicialCells = EmbeddedComplex<C> && requires(const C& c, Index i) {
+  { c.ghost_origin(i) } -> std::convertible_to<Index>;
+  { c.extended_point(i) } -> std::convertible_to<Vec<C::dimension, typename C::Scalar>>;
+  c.for_each_cell_simplex(i, [](const Flag<C::dimension, C::dimension, typename C::Scalar>&) {});
+};
+
+template <class C>
+concept PolygonalCells = SimplicialCells<C> && (C::dimension == 2) && requires(const C& c, Index i) {
+  c.cell_polygon(i);
+};
+
+/// Facet lookup by (cell, neighbour across, periodic shift). Refers to the
+/// complex's facets: valid until the complex is updated.
+template <int D, class Scalar = double>
+class FacetLocator {
+ public:
+  using Point = Vec<D, Scalar>;
+  struct Hit {
+    Index facet = -1;    ///< index into c.facets(), -1 for ∂Ω or no facet
+    bool owner = false;  ///< true when cell i is facets[facet].i seen through +shift
+  };
+
+  template <Complex C>
+  explicit FacetLocator(const C& c) : facets_(c.facets()) {
+    const Index n = c.size();
+    begin_.assign(n + 1, 0);
+    for (const auto& f : facets_) {
+      ++begin_[f.i + 1];
+      if (f.j != f.i) ++begin_[f.j + 1];
+    }
+    for (Index i = 0; i < n; ++i) begin_[i + 1] += begin_[i];
+    incident_.resize(begin_[n]);
+    std::vector<Index> fill(begin_.begin(), begin_.end() - 1);
+    for (Index k = 0; k < Index(facets_.size()); ++k) {
+      incident_[fill[facets_[k].i]++] = k;
+      if (facets_[k].j != facets_[k].i) incident_[fill[facets_[k].j]++] = k;
+    }
+  }
+
+  /// The facet of cell i towards real site o seen at q_o + shift (in i's frame).
+  Hit locate(Index i, Index o, const Point& shift) const {
+    Hit best;
+    Scalar best_d = std::numeric_limits<Scalar>::infinity();
+    for (Index k = begin_[i]; k < begin_[i + 1]; ++k) {
+      const auto& f = facets_[incident_[k]];
+      if (f.i == i && f.j == o) {
+        const Scalar d = (f.shift - shift).squaredNorm();
+        if (d < best_d) best_d = d, best = {incident_[k], true};
+      }
+      if (f.j == i && f.i == o) {
+        const Scalar d = (f.shift + shift).squaredNorm();
+        if (d < best_d) best_d = d, best = {incident_[k], false};
+      }
+    }
+    return best;
+  }
+
+  /// For extended index g of complex c seen from cell i: the facet it bounds.
+  template <SimplicialCells C>
+  Hit locate_extended(const C& c, Index i, Index g) const {
+    if (g < c.size()) return locate(i, g, Point::Zero());
+    const Index o = c.ghost_origin(g);
+    if (o < 0) return {};
+    return locate(i, o, Point(c.extended_point(g) - c.site(o)));
+  }
+
+  std::span<const Index> incident(Index i) const {
+    return std::span<const Index>(incident_).subspan(begin_[i], begin_[i + 1] - begin_[i]);
+  }
+
+ private:
+  std::span<const Facet<D, Scalar>> facets_;  // valid until the complex is updated
+  std::vector<Index> begin_, incident_;
+};
+
+}  // namespace pdm

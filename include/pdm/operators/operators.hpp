@@ -1,0 +1,307 @@
+#pragma once
+// Discrete differential operators of an orthogonal primal-dual complex
+// (2.8-2.17), as Eigen sparse matrices, written once against the Complex
+// concept (power diagrams in any D, weighted triangulations of surfaces).
+//
+//   laplacian(c)      Δ  (n x n),   Δ_ij = -A_ij/l_ij, Δ_ii = Σ_j A_ij/l_ij   (2.17)
+//   divergence(c)     D  (n x nD),  D = ∇_q V                                  (2.8/2.9)
+//   gradient(c)       G  (nD x n),  G = -diag(V)^-1 D^T                        (2.15)
+//   curl(c)           C  (n x 2n in 2D, 3n x 3n in 3D)                          (2.13)
+//   dg_laplacian(c)   L = -DG = D diag(V)^-1 D^T (n x n, two-ring stencil)
+//
+// Vector fields are stacked per site: entry i*D + k is component k of v_i.
+// Δ needs only the facets' area and length, so it applies to any Complex;
+// D, G, C also use the sites and the facet centroids b_ij.
+//
+// Density: every operator has an overload taking DensityMeasures m
+// (density/measures.hpp); A_ij, b_ij, V_i are then replaced by A_ij^ρ,
+// b_ij^ρ, V_i^ρ, giving Δ^ρ = 2∇_w V^ρ and D^ρ = ∇_q V^ρ (3.4).
+//
+// Boundaries: Neumann by default (the complex's own boundary, no flux). With
+// OperatorOptions::dirichlet, f_i = 0 (v_i = 0) is prescribed on the masked
+// cells (Prop. 2.4.4): D, G, C lose the masked columns, and the square
+// operators become P Δ P + (I - P) with P = diag(1 - mask), symmetric and
+// definite as soon as every connected component has a masked cell.
+// Periodic domains: a facet seen by i towards q_j + shift contributes with the
+// shifted position; the kernel of Δ is the constants, and Δ q equals the
+// shift terms Σ_j A_ij/l_ij shift_ij (closedness of each cell).
+// Cells of zero volume get zero rows in G and L (never divided by).
+#include <Eigen/Sparse>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "pdm/core/concepts.hpp"
+#include "pdm/density/measures.hpp"
+
+namespace pdm {
+
+template <class Scalar = double>
+using SparseMatrix = Eigen::SparseMatrix<Scalar>;
+
+struct OperatorOptions {
+  /// dirichlet[i] != 0 prescribes a zero value at cell i (Prop. 2.4.4).
+  /// Empty: Neumann everywhere.
+  std::span<const char> dirichlet = {};
+};
+
+namespace detail {
+
+template <int D, class Scalar>
+struct FacetView {
+  std::span<const Facet<D, Scalar>> facets;
+  const std::vector<Scalar>* mass = nullptr;             // A^ρ (null: A)
+  const PointList<D, Scalar>* centroid = nullptr;        // b^ρ (null: b)
+  Scalar area(std::size_t k) const { return mass ? (*mass)[k] : facets[k].area; }
+  const Vec<D, Scalar>& center(std::size_t k) const { return centroid ? (*centroid)[k] : facets[k].centroid; }
+};
+
+template <Complex C>
+FacetView<C::dimension, typename C::Scalar> facet_view(const C& c) {
+  return {c.facets(), nullptr, nullptr};
+}
+
+template <Complex C>
+FacetView<C::dimension, typename C::Scalar> facet_view(const C& c,
+                                                       const DensityMeasures<C::dimension, typename C::Scalar>& m,
+                                                       bool need_centroids) {
+  const std::size_t f = c.facets().size();
+  if (m.facet_mass.size() != f)
+    throw invalid_input("operators: the density measures have " + std::to_string(m.facet_mass.size()) +
+                        " facet masses for " + std::to_string(f) + " facets (measure with MeasureParts::facets)");
+  if (need_centroids && m.facet_centroid.size() != f)
+    throw invalid_input("operators: the density measures have " + std::to_string(m.facet_centroid.size()) +
+                        " facet centroids for " + std::to_string(f) +
+                        " facets (measure with MeasureParts::facet_moments)");
+  if (m.mass.size() != std::size_t(c.size()))
+    throw invalid_input("operators: the density measures have " + std::to_string(m.mass.size()) + " masses for " +
+                        std::to_string(c.size()) + " cells");
+  return {c.facets(), &m.facet_mass, need_centroids ? &m.facet_centroid : nullptr};
+}
+
+inline void check_mask(std::span<const char> mask, Index n) {
+  if (!mask.empty() && Index(mask.size()) != n)
+    throw invalid_input("operators: Dirichlet mask has " + std::to_string(mask.size()) + " entries for " +
+                        std::to_string(n) + " cells");
+}
+inline bool masked(std::span<const char> mask, Index i) { return !mask.empty() && mask[i] != 0; }
+
+/// P A P + (I - P) for a square operator.
+template <class Scalar>
+void apply_dirichlet_square(SparseMatrix<Scalar>& a, std::span<const char> mask) {
+  if (mask.empty()) return;
+  a.prune([&](Index r, Index c, const Scalar&) { return !masked(mask, r) && !masked(mask, c); });
+  std::vector<Eigen::Triplet<Scalar>> t;
+  for (Index i = 0; i < Index(mask.size()); ++i)
+    if (mask[i]) t.emplace_back(i, i, Scalar(1));
+  SparseMatrix<Scalar> id(a.rows(), a.cols());
+  id.setFromTriplets(t.begin(), t.end());
+  a += id;
+}
+
+template <int D, class Scalar>
+SparseMatrix<Scalar> assemble_laplacian(Index n, const FacetView<D, Scalar>& v, std::span<const char> mask) {
+  check_mask(mask, n);
+  std::vector<Eigen::Triplet<Scalar>> t;
+  t.reserve(4 * v.facets.size());
+  for (std::size_t k = 0; k < v.facets.size(); ++k) {
+    const auto& f = v.facets[k];
+    const Scalar a = v.area(k);
+    if (a == 0) continue;
+    const Scalar w = a / f.length;  // (2.17)
+    t.emplace_back(f.i, f.i, w);
+    t.emplace_back(f.j, f.j, w);
+    t.emplace_back(f.i, f.j, -w);
+    t.emplace_back(f.j, f.i, -w);
+  }
+  SparseMatrix<Scalar> l(n, n);
+  l.setFromTriplets(t.begin(), t.end());
+  apply_dirichlet_square(l, mask);
+  return l;
+}
+
+/// Adds the D x D block (or row) `block` at (row, col*D).
+template <int D, class Scalar>
+void add_row(std::vector<Eigen::Triplet<Scalar>>& t, Index row, Index col, const Vec<D, Scalar>& r,
+             std::span<const char> mask) {
+  if (masked(mask, col)) return;
+  for (int k = 0; k < D; ++k)
+    if (r[k] != 0) t.emplace_back(row, col * D + k, r[k]);
+}
+
+/// Rows of the divergence (2.9), one facet at a time, from both sides: with
+/// c = A/l and q_j' = q_j + shift (b in i's frame),
+///   D_ij += c (q_j' - b)^T, D_ii -= c (q_i - b)^T,
+///   D_ji += c (q_i - b)^T,  D_jj -= c (q_j' - b)^T.
+template <Complex C>
+SparseMatrix<typename C::Scalar> assemble_divergence(const C& c, const FacetView<C::dimension, typename C::Scalar>& v,
+                                                     std::span<const char> mask) {
+  constexpr int D = C::dimension;
+  using Scalar = typename C::Scalar;
+  using Point = Vec<D, Scalar>;
+  check_mask(mask, c.size());
+  std::vector<Eigen::Triplet<Scalar>> t;
+  t.reserve(4 * D * v.facets.size());
+  for (std::size_t k = 0; k < v.facets.size(); ++k) {
+    const auto& f = v.facets[k];
+    const Scalar a = v.area(k);
+    if (a == 0) continue;
+    const Scalar w = a / f.length;
+    const Point& b = v.center(k);
+    const Point ri = w * (Point(c.site(f.i)) - b), rj = w * (Point(c.site(f.j)) + f.shift - b);
+    add_row<D, Scalar>(t, f.i, f.j, rj, mask);
+    add_row<D, Scalar>(t, f.i, f.i, Point(-ri), mask);
+    add_row<D, Scalar>(t, f.j, f.i, ri, mask);
+    add_row<D, Scalar>(t, f.j, f.j, Point(-rj), mask);
+  }
+  SparseMatrix<Scalar> d(c.size(), c.size() * D);
+  d.setFromTriplets(t.begin(), t.end());
+  return d;
+}
+
+/// Cross-product matrix: a × v = X(a) v (2D: a scalar, X is 1 x 2).
+template <int D, class Scalar>
+auto cross_matrix(const Vec<D, Scalar>& a) {
+  if constexpr (D == 2) {
+    Eigen::Matrix<Scalar, 1, 2> x;
+    x << -a[1], a[0];
+    return x;
+  } else {
+    Mat<3, Scalar> x;
+    x << 0, -a[2], a[1], a[2], 0, -a[0], -a[1], a[0], 0;
+    return x;
+  }
+}
+
+/// (2.13) [Cv]_i = Σ_j A_ij/l_ij ((q_j - b_ij) × v_j - (q_i - b_ij) × v_i).
+template <Complex C>
+SparseMatrix<typename C::Scalar> assemble_curl(const C& c, const FacetView<C::dimension, typename C::Scalar>& v,
+                                               std::span<const char> mask) {
+  constexpr int D = C::dimension;
+  static_assert(D == 2 || D == 3, "curl is defined in 2D and 3D");
+  constexpr int R = D == 2 ? 1 : 3;  // rows per cell
+  using Scalar = typename C::Scalar;
+  using Point = Vec<D, Scalar>;
+  check_mask(mask, c.size());
+  std::vector<Eigen::Triplet<Scalar>> t;
+  auto add = [&](Index row, Index col, const auto& x) {
+    if (masked(mask, col)) return;
+    for (int r = 0; r < R; ++r)
+      for (int k = 0; k < D; ++k)
+        if (x(r, k) != 0) t.emplace_back(row * R + r, col * D + k, x(r, k));
+  };
+  for (std::size_t k = 0; k < v.facets.size(); ++k) {
+    const auto& f = v.facets[k];
+    const Scalar a = v.area(k);
+    if (a == 0) continue;
+    const Scalar w = a / f.length;
+    const Point& b = v.center(k);
+    const auto xi = cross_matrix<D, Scalar>(Point(w * (Point(c.site(f.i)) - b)));
+    const auto xj = cross_matrix<D, Scalar>(Point(w * (Point(c.site(f.j)) + f.shift - b)));
+    add(f.i, f.j, xj);
+    add(f.i, f.i, (-xi).eval());
+    add(f.j, f.i, xi);
+    add(f.j, f.j, (-xj).eval());
+  }
+  SparseMatrix<Scalar> m(c.size() * R, c.size() * D);
+  m.setFromTriplets(t.begin(), t.end());
+  return m;
+}
+
+/// -diag(V)^-1 D^T, zero rows for cells with V_i = 0, zero columns for masked cells.
+template <int D, class Scalar, class Volume>
+SparseMatrix<Scalar> gradient_from_divergence(const SparseMatrix<Scalar>& div, Index n, Volume&& volume,
+                                              std::span<const char> mask) {
+  check_mask(mask, n);
+  SparseMatrix<Scalar> g = -SparseMatrix<Scalar>(div.transpose());
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> s(n * D);
+  for (Index i = 0; i < n; ++i) {
+    const Scalar vi = volume(i);
+    for (int k = 0; k < D; ++k) s[i * D + k] = vi != 0 ? Scalar(1) / vi : Scalar(0);
+  }
+  g = s.asDiagonal() * g;
+  if (!mask.empty()) g.prune([&](Index, Index col, const Scalar&) { return !masked(mask, col); });
+  return g;
+}
+
+}  // namespace detail
+
+// ------------------------------------------------------------------ Laplacian
+/// Staggered Laplacian Δ = 2∇_w V (2.17). Needs only the facets' A_ij and l_ij.
+template <Complex C>
+SparseMatrix<typename C::Scalar> laplacian(const C& c, const OperatorOptions& opt = {}) {
+  return detail::assemble_laplacian(c.size(), detail::facet_view(c), opt.dirichlet);
+}
+/// Density-weighted Laplacian Δ^ρ = 2∇_w V^ρ, Δ^ρ_ij = -A^ρ_ij / l_ij (3.4).
+template <Complex C>
+SparseMatrix<typename C::Scalar> laplacian(const C& c, const DensityMeasures<C::dimension, typename C::Scalar>& m,
+                                           const OperatorOptions& opt = {}) {
+  return detail::assemble_laplacian(c.size(), detail::facet_view(c, m, false), opt.dirichlet);
+}
+
+// ----------------------------------------------------------------- divergence
+/// Divergence D = ∇_q V (2.8), n x nD.
+template <Complex C>
+SparseMatrix<typename C::Scalar> divergence(const C& c, const OperatorOptions& opt = {}) {
+  return detail::assemble_divergence(c, detail::facet_view(c), opt.dirichlet);
+}
+/// D^ρ = ∇_q V^ρ, with A^ρ_ij and b^ρ_ij.
+template <Complex C>
+SparseMatrix<typename C::Scalar> divergence(const C& c, const DensityMeasures<C::dimension, typename C::Scalar>& m,
+                                            const OperatorOptions& opt = {}) {
+  return detail::assemble_divergence(c, detail::facet_view(c, m, true), opt.dirichlet);
+}
+
+// ------------------------------------------------------------------- gradient
+/// Gradient G = -diag(V)^-1 D^T (2.15), nD x n.
+template <Complex C>
+SparseMatrix<typename C::Scalar> gradient(const C& c, const OperatorOptions& opt = {}) {
+  return detail::gradient_from_divergence<C::dimension, typename C::Scalar>(
+      divergence(c), c.size(), [&](Index i) { return c.is_hidden(i) ? 0 : c.volume(i); }, opt.dirichlet);
+}
+template <Complex C>
+SparseMatrix<typename C::Scalar> gradient(const C& c, const DensityMeasures<C::dimension, typename C::Scalar>& m,
+                                          const OperatorOptions& opt = {}) {
+  return detail::gradient_from_divergence<C::dimension, typename C::Scalar>(
+      divergence(c, m), c.size(), [&](Index i) { return m.mass[i]; }, opt.dirichlet);
+}
+
+// ----------------------------------------------------------------------- curl
+/// Curl (2.13): n x 2n in 2D (scalar curl per cell), 3n x 3n in 3D.
+template <Complex C>
+  requires(C::dimension == 2 || C::dimension == 3)
+SparseMatrix<typename C::Scalar> curl(const C& c, const OperatorOptions& opt = {}) {
+  return detail::assemble_curl(c, detail::facet_view(c), opt.dirichlet);
+}
+template <Complex C>
+  requires(C::dimension == 2 || C::dimension == 3)
+SparseMatrix<typename C::Scalar> curl(const C& c, const DensityMeasures<C::dimension, typename C::Scalar>& m,
+                                      const OperatorOptions& opt = {}) {
+  return detail::assemble_curl(c, detail::facet_view(c, m, true), opt.dirichlet);
+}
+
+// ---------------------------------------------------------------- L = -D G
+/// L = -DG = D diag(V)^-1 D^T: consistent with D and G, PSD, two-ring stencil.
+template <Complex C>
+SparseMatrix<typename C::Scalar> dg_laplacian(const C& c, const OperatorOptions& opt = {}) {
+  SparseMatrix<typename C::Scalar> l = -(divergence(c) * gradient(c));
+  detail::apply_dirichlet_square(l, opt.dirichlet);
+  return l;
+}
+template <Complex C>
+SparseMatrix<typename C::Scalar> dg_laplacian(const C& c, const DensityMeasures<C::dimension, typename C::Scalar>& m,
+                                              const OperatorOptions& opt = {}) {
+  SparseMatrix<typename C::Scalar> l = -(divergence(c, m) * gradient(c, m));
+  detail::apply_dirichlet_square(l, opt.dirichlet);
+  return l;
+}
+
+/// Cells touching ∂Ω (V_i ∩ ∂Ω of positive measure): the usual Dirichlet mask.
+template <EmbeddedComplex C>
+std::vector<char> boundary_mask(const C& c) {
+  std::vector<char> mask(c.size(), 0);
+  for (Index i = 0; i < c.size(); ++i) mask[i] = !c.is_hidden(i) && c.boundary_area(i) > 0;
+  return mask;
+}
+
+}  // namespace pdm
