@@ -183,24 +183,26 @@ class SurfaceMesh {
   }
 
   /// Halfedges leaving tail(h), one per incident face, in counter-clockwise
-  /// order starting from h (or from the first boundary halfedge, if any).
+  /// order: out[k+1] = twin(prev(out[k])), so face of out[k] is
+  /// (v, head(out[k]), head(out[k+1])). Starts from h for an interior vertex,
+  /// from the halfedge along the boundary for a boundary vertex.
   std::vector<Index> halfedges_around(Index h) const {
     Index start = h;
-    for (Index g = h;;) {  // rotate clockwise to a boundary, if any
-      const Index t = twin(prev(g));
+    for (Index g = h;;) {  // rotate clockwise until g lies on the boundary
+      const Index t = twin(g);
       if (t < 0) {
         start = g;
         break;
       }
-      g = t;
+      g = next(t);
       if (g == h) break;
     }
     std::vector<Index> out;
-    for (Index g = start;;) {  // counter-clockwise: across the edge entering tail(g)
+    for (Index g = start;;) {
       out.push_back(g);
-      const Index t = twin(g);
+      const Index t = twin(prev(g));
       if (t < 0) break;
-      g = next(t);
+      g = t;
       if (g == start) break;
     }
     return out;
