@@ -6,6 +6,8 @@
 # Usage (fresh Debian 12, as root or with sudo): bash scripts/run-main.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache caches the tests' precompiled-header compiles only with this sloppiness.
+export CCACHE_SLOPPINESS="${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_file_mtime,include_file_ctime}"
 bash scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release --target pdm_tool --parallel "$(nproc)"

@@ -5,6 +5,8 @@
 # Usage (fresh Debian 12, as root or with sudo): bash scripts/run-tests.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache caches the tests' precompiled-header compiles only with this sloppiness.
+export CCACHE_SLOPPINESS="${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_file_mtime,include_file_ctime}"
 jobs=$(nproc)
 start=$SECONDS
 step() { printf '\n== %s (%ds)\n' "$*" $((SECONDS - start)); }
