@@ -25,6 +25,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(PdmCholmod REQUIRED)
+find_package(PdmStb REQUIRED)  # stb_image, for ImageDensity files
 
 # --- the library: header-only, one exported target ---------------------------
 add_library(pdm INTERFACE)
@@ -33,12 +34,15 @@ target_include_directories(pdm INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(pdm INTERFACE cxx_std_20)
-target_link_libraries(pdm INTERFACE CGAL::CGAL Eigen3::Eigen TBB::tbb TBB::tbbmalloc Boost::boost pdm::cholmod)
+target_link_libraries(pdm INTERFACE CGAL::CGAL Eigen3::Eigen TBB::tbb TBB::tbbmalloc Boost::boost pdm::cholmod pdm::stb)
 target_compile_definitions(pdm INTERFACE CGAL_LINKED_WITH_TBB)
 
 # Flags for pdm's own translation units (tests, benchmarks, tools), not for users.
 add_library(pdm_warnings INTERFACE)
-target_compile_options(pdm_warnings INTERFACE -Wall -Wextra $<$<BOOL:${PDM_WERROR}>:-Werror>)
+# -Wmaybe-uninitialized is off: GCC 12 reports false positives inside
+# Boost.Geometry (rescale_policy 'factor') and Eigen wherever their code is
+# inlined into ours, and the pragma cannot reach every inlining site.
+target_compile_options(pdm_warnings INTERFACE -Wall -Wextra -Wno-maybe-uninitialized $<$<BOOL:${PDM_WERROR}>:-Werror>)
 if(PDM_SANITIZE)
   target_compile_options(pdm_warnings INTERFACE -fsanitize=${PDM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(pdm_warnings INTERFACE -fsanitize=${PDM_SANITIZE})
@@ -47,7 +51,7 @@ endif()
 install(TARGETS pdm EXPORT pdmTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT pdmTargets NAMESPACE pdm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
-install(FILES cmake/FindPdmCholmod.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
+install(FILES cmake/FindPdmCholmod.cmake cmake/FindPdmStb.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
 configure_package_config_file(cmake/pdmConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/pdmConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pdmConfigVersion.cmake COMPATIBILITY SameMajorVersion)

@@ -11,9 +11,12 @@
 //   MovableComplex . set_sites + update (sites move too).
 #include <concepts>
 #include <cstddef>
+#include <ranges>
 #include <span>
+#include <type_traits>
 
 #include "pdm/core/types.hpp"
+#include "pdm/domain/halfspace.hpp"
 
 namespace pdm {
 
@@ -29,15 +32,39 @@ struct Facet {
   Vec<D, Scalar> shift;        ///< image of q_j seen by i is q_j + shift (0 unless periodic)
 };
 
+/// An Eigen column vector (or expression) of exactly D rows. Plain
+/// std::convertible_to<Vec<D>> would also accept vectors of another size:
+/// Eigen's converting constructor only checks sizes when instantiated.
+template <class T, int D, class Scalar>
+concept VectorOf = std::convertible_to<T, Vec<D, Scalar>> &&
+    requires { requires std::remove_cvref_t<T>::RowsAtCompileTime == D && std::remove_cvref_t<T>::ColsAtCompileTime == 1; };
+
 template <class T>
 concept Domain = requires(const T& d, const Vec<T::dimension, typename T::Scalar>& x) {
   { T::dimension } -> std::convertible_to<int>;
   typename T::Scalar;
   { d.contains(x) } -> std::same_as<bool>;
   { d.volume() } -> std::convertible_to<typename T::Scalar>;
-  { d.lower() } -> std::convertible_to<Vec<T::dimension, typename T::Scalar>>;
-  { d.upper() } -> std::convertible_to<Vec<T::dimension, typename T::Scalar>>;
+  { d.lower() } -> VectorOf<T::dimension, typename T::Scalar>;
+  { d.upper() } -> VectorOf<T::dimension, typename T::Scalar>;
   { T::is_periodic } -> std::convertible_to<bool>;
+};
+
+/// A non-periodic Domain inside the convex region cut out by halfspaces()
+/// (Ω itself when convex): mirror sites across these planes clip the cells.
+template <class T>
+concept BoundedDomain = Domain<T> && !T::is_periodic && requires(const T& d) {
+  { d.halfspaces() } -> std::ranges::input_range;
+  requires std::convertible_to<std::ranges::range_value_t<decltype(d.halfspaces())>,
+                               HalfSpace<T::dimension, typename T::Scalar>>;
+};
+
+/// A flat torus [lower, lower + period) with opposite faces identified.
+template <class T>
+concept PeriodicDomain = Domain<T> && T::is_periodic && requires(const T& d, const Vec<T::dimension, typename T::Scalar>& x) {
+  { d.period() } -> VectorOf<T::dimension, typename T::Scalar>;
+  { d.wrap(x) } -> VectorOf<T::dimension, typename T::Scalar>;
+  { d.displacement(x, x) } -> VectorOf<T::dimension, typename T::Scalar>;
 };
 
 template <class C>
@@ -45,7 +72,7 @@ concept Complex = requires(const C& c, Index i) {
   { C::dimension } -> std::convertible_to<int>;
   typename C::Scalar;
   { c.size() } -> std::convertible_to<Index>;
-  { c.site(i) } -> std::convertible_to<Vec<C::dimension, typename C::Scalar>>;
+  { c.site(i) } -> VectorOf<C::dimension, typename C::Scalar>;
   { c.weight(i) } -> std::convertible_to<typename C::Scalar>;
   { c.volume(i) } -> std::convertible_to<typename C::Scalar>;
   { c.is_hidden(i) } -> std::same_as<bool>;
@@ -54,11 +81,11 @@ concept Complex = requires(const C& c, Index i) {
 
 template <class C>
 concept EmbeddedComplex = Complex<C> && requires(const C& c, Index i) {
-  { c.centroid(i) } -> std::convertible_to<Vec<C::dimension, typename C::Scalar>>;
+  { c.centroid(i) } -> VectorOf<C::dimension, typename C::Scalar>;
   { c.second_moment(i) } -> std::convertible_to<typename C::Scalar>;
   { c.boundary_area(i) } -> std::convertible_to<typename C::Scalar>;
-  { c.boundary_centroid(i) } -> std::convertible_to<Vec<C::dimension, typename C::Scalar>>;
-  { c.boundary_normal_integral(i) } -> std::convertible_to<Vec<C::dimension, typename C::Scalar>>;
+  { c.boundary_centroid(i) } -> VectorOf<C::dimension, typename C::Scalar>;
+  { c.boundary_normal_integral(i) } -> VectorOf<C::dimension, typename C::Scalar>;
 };
 
 template <class C>

@@ -13,13 +13,104 @@
 // K = D it is the power cell of site i (its exact, signed decomposition into
 // orthoschemes: no clipping, no sampling). Works for K-simplices embedded in
 // R^N, N >= K (surfaces: K = 2, N = 3).
+#include <CGAL/Exact_rational.h>
+
 #include <array>
+#include <limits>
 #include <utility>
 #include <vector>
 
 #include "pdm/core/types.hpp"
 
 namespace pdm {
+
+namespace detail {
+// Slivers (nearly flat, nearly cospherical full simplices: the mirror images
+// of two sites across a slanted domain plane, rotated grids) make the
+// circumcenter recursion ill-conditioned (error ~ eps / ratio). Below this
+// relative height the last step uses an exactly solved weighted circumcenter
+// and an exact orientation instead.
+inline constexpr double sliver_ratio = 1e-4;
+
+/// Gaussian elimination in exact rationals on the K x (K+1) system `a`.
+/// Returns the sign of det(a[:, 0..K-1]); when non-zero, x solves the system.
+template <int K>
+int exact_solve(std::array<std::array<CGAL::Exact_rational, K + 1>, K>& a, std::array<CGAL::Exact_rational, K>& x) {
+  int sign = 1;
+  for (int c = 0; c < K; ++c) {
+    int piv = c;
+    while (piv < K && CGAL::is_zero(a[piv][c])) ++piv;
+    if (piv == K) return 0;
+    if (piv != c) std::swap(a[piv], a[c]), sign = -sign;
+    if (CGAL::is_negative(a[c][c])) sign = -sign;
+    for (int r = c + 1; r < K; ++r) {
+      if (CGAL::is_zero(a[r][c])) continue;
+      const CGAL::Exact_rational f = a[r][c] / a[c][c];
+      for (int m = c; m <= K; ++m) a[r][m] -= f * a[c][m];
+    }
+  }
+  for (int c = K - 1; c >= 0; --c) {
+    CGAL::Exact_rational t = a[c][K];
+    for (int m = c + 1; m < K; ++m) t -= a[c][m] * x[m];
+    x[c] = t / a[c][c];
+  }
+  return sign;
+}
+
+/// (2.3) for a full-dimensional simplex (K = N), solved exactly, then rounded:
+/// 2 (q_k - q_0)·y = |q_k - q_0|^2 - w_k + w_0, c = q_0 + y. NaN if flat.
+template <int K, class Scalar, class Points, class Weights>
+Vec<K, Scalar> exact_weighted_circumcenter(const std::array<Index, K + 1>& s, const Points& points,
+                                           const Weights& weights) {
+  using Q = CGAL::Exact_rational;
+  std::array<std::array<Q, K + 1>, K> a;
+  std::array<Q, K> y;
+  const auto& q0 = points[s[0]];
+  for (int k = 1; k <= K; ++k) {
+    const auto& qk = points[s[k]];
+    Q rhs = Q(double(weights[s[0]])) - Q(double(weights[s[k]]));
+    for (int m = 0; m < K; ++m) {
+      const Q d = Q(double(qk[m])) - Q(double(q0[m]));
+      a[k - 1][m] = 2 * d;
+      rhs += d * d;
+    }
+    a[k - 1][K] = rhs;
+  }
+  Vec<K, Scalar> c;
+  if (exact_solve<K>(a, y) == 0) return Vec<K, Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+  for (int m = 0; m < K; ++m) c[m] = Scalar(CGAL::to_double(Q(double(q0[m])) + y[m]));
+  return c;
+}
+
+/// Exact sign of det[q_{s_1} - q_{s_0}, ..., q_{s_K} - q_{s_0}] (K = N).
+template <int K, class Points>
+int exact_orientation(const std::array<Index, K + 1>& s, const Points& points) {
+  using Q = CGAL::Exact_rational;
+  std::array<std::array<Q, K + 1>, K> a;
+  std::array<Q, K> y;
+  for (int m = 0; m < K; ++m) {
+    for (int k = 1; k <= K; ++k) a[m][k - 1] = Q(double(points[s[k]][m])) - Q(double(points[s[0]][m]));
+    a[m][K] = 0;
+  }
+  return exact_solve<K>(a, y);
+}
+
+/// Unit n ⟂ e_1..e_{K-1} in R^K with det[e_1, ..., e_{K-1}, n] = +1.
+template <int K, class Scalar, class Frame>
+Vec<K, Scalar> complement_normal(const Frame& e) {
+  Vec<K, Scalar> best = Vec<K, Scalar>::Zero();
+  for (int b = 0; b < K; ++b) {
+    Vec<K, Scalar> r = Vec<K, Scalar>::Unit(b);
+    for (int k = 1; k < K; ++k) r -= e[k][b] * e[k];
+    if (r.squaredNorm() > best.squaredNorm()) best = r;
+  }
+  best.normalize();
+  Mat<K, Scalar> m;
+  for (int k = 1; k < K; ++k) m.col(k - 1) = e[k];
+  m.col(K - 1) = best;
+  return m.determinant() < 0 ? Vec<K, Scalar>(-best) : best;
+}
+}  // namespace detail
 
 template <int N, class Scalar = double>
 struct FacetAccumulator {
@@ -91,6 +182,10 @@ void visit_flags(Index i, const std::array<Index, K + 1>& simplex, const Points&
   Flag<K, N, Scalar> flag;
   std::array<V, K + 1> e;        // Gram-Schmidt frame e_1..e_K (index 0 unused)
   std::array<bool, K> used{};
+  std::array<Index, K + 1> chain;  // i, j_1, ..., j_depth
+  chain[0] = i;
+  V exact_c;                       // c_σ solved exactly, for slivers only
+  bool have_exact_c = false;
   flag.p[0] = qi;
   // Depth-first enumeration of the K! flags; prefixes are shared.
   auto recurse = [&](auto&& self, int depth) -> void {
@@ -103,12 +198,26 @@ void visit_flags(Index i, const std::array<Index, K + 1>& simplex, const Points&
       for (int k = 1; k < depth; ++k) perp -= e[k].dot(u) * e[k];
       const Scalar len = perp.norm();
       e[depth] = perp / len;
-      // f(x) = (|x-q_i|^2 - w_i) - (|x-q_v|^2 - w_v) vanishes on the bisector
-      // and grows at rate 2|perp| along e_depth.
+      chain[depth] = v;
       const V& prev = flag.p[depth - 1];
-      const Scalar f = ((prev - qi).squaredNorm() - wi) - ((prev - qv).squaredNorm() - Scalar(weights[v]));
-      flag.h[depth] = -f / (Scalar(2) * len);
-      flag.p[depth] = prev + flag.h[depth] * e[depth];
+      bool sliver = false;
+      if constexpr (K == N) sliver = depth == K && !(len >= Scalar(detail::sliver_ratio) * u.norm());
+      if (sliver) {
+        // h_K = (c_σ - p_{K-1})·e_K with c_σ exact and e_K the face normal
+        // pointing to q_v's side (exact orientation, as CGAL's predicates).
+        if (!have_exact_c) exact_c = detail::exact_weighted_circumcenter<K, Scalar>(simplex, points, weights);
+        have_exact_c = true;
+        const int side = detail::exact_orientation<K>(chain, points);
+        e[K] = Scalar(side) * detail::complement_normal<K, Scalar>(e);
+        flag.h[K] = side == 0 ? Scalar(0) : (exact_c - prev).dot(e[K]);
+        flag.p[K] = side == 0 ? prev : exact_c;
+      } else {
+        // f(x) = (|x-q_i|^2 - w_i) - (|x-q_v|^2 - w_v) vanishes on the bisector
+        // and grows at rate 2|perp| along e_depth.
+        const Scalar f = ((prev - qi).squaredNorm() - wi) - ((prev - qv).squaredNorm() - Scalar(weights[v]));
+        flag.h[depth] = -f / (Scalar(2) * len);
+        flag.p[depth] = prev + flag.h[depth] * e[depth];
+      }
       used[m] = true;
       if (depth == 1) flag.neighbour = v;
       if (depth == K)
@@ -161,6 +270,9 @@ Vec<N, Scalar> weighted_circumcenter(const std::array<Index, K + 1>& simplex, co
     V perp = u;
     for (int m = 1; m < k; ++m) perp -= e[m].dot(u) * e[m];
     const Scalar len = perp.norm();
+    if constexpr (K == N)
+      if (!(len >= Scalar(detail::sliver_ratio) * u.norm()))  // ill-conditioned: solve exactly
+        return detail::exact_weighted_circumcenter<K, Scalar>(simplex, points, weights);
     e[k] = perp / len;
     const Scalar f = ((p - q0).squaredNorm() - w0) - ((p - V(points[simplex[k]])).squaredNorm() - Scalar(weights[simplex[k]]));
     p += (-f / (Scalar(2) * len)) * e[k];

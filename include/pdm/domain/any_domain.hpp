@@ -5,6 +5,7 @@
 #include "pdm/domain/box.hpp"
 #include "pdm/domain/convex_polytope.hpp"
 #include "pdm/domain/periodic_box.hpp"
+#include "pdm/domain/polygon2.hpp"
 
 namespace pdm {
 
@@ -19,7 +20,7 @@ struct AnyDomainOf<3> {
 };
 template <>
 struct AnyDomainOf<2> {
-  using type = std::variant<Box<2>, PeriodicBox<2>, ConvexPolytope<2>>;
+  using type = std::variant<Box<2>, PeriodicBox<2>, ConvexPolytope<2>, Polygon2>;
 };
 }  // namespace detail
 

@@ -92,6 +92,8 @@ class ConvexPolytope {
     center /= Scalar(vertices_.size());
     // V = Σ_faces (1/D) * dist(center, face) * |face|
     volume_ = 0;
+    Point closure = Point::Zero();  // Σ |F| n over the faces: 0 iff the faces close up
+    Scalar total_face = 0;
     for (const auto& h : halfspaces_) {
       std::vector<Point, Eigen::aligned_allocator<Point>> on;
       for (const auto& v : vertices_)
@@ -114,7 +116,12 @@ class ConvexPolytope {
           face += (on[k] - c).cross(on[(k + 1) % on.size()] - c).dot(h.normal) / 2;
       }
       volume_ += -h.signed_distance(center) * face / D;
+      closure += face * h.normal;
+      total_face += face;
     }
+    // Vertices of an unbounded intersection bound faces that do not close.
+    if (!(closure.norm() <= Scalar(1e-9) * total_face))
+      throw invalid_input("ConvexPolytope: the half-spaces do not bound a finite region (unbounded)");
     if (!(volume_ > 0)) throw invalid_input("ConvexPolytope: the half-spaces bound no volume");
   }
 

@@ -14,10 +14,13 @@
 //  3. the measures, by the flag decomposition of core/flag_measures.hpp, one
 //     independent task per site (TBB), in a canonical order, so results are
 //     bitwise independent of the number of threads.
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <variant>
@@ -25,6 +28,7 @@
 #include "pdm/core/concepts.hpp"
 #include "pdm/core/flag_measures.hpp"
 #include "pdm/domain/any_domain.hpp"
+#include "pdm/power/cell_assembly.hpp"
 #include "pdm/power/regular_triangulation.hpp"
 
 namespace pdm {
@@ -161,7 +165,11 @@ class PowerDiagram {
   }
 
   // ---------------------------------------------------------- triangulation
-  bool parallel() const { return tbb::this_task_arena::max_concurrency() > 1; }
+  // tbb::global_control limits the threads but not max_concurrency().
+  bool parallel() const {
+    return std::min<std::size_t>(std::size_t(tbb::this_task_arena::max_concurrency()),
+                                 tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)) > 1;
+  }
 
   void build_triangulation() {
     const Index n = size();
@@ -172,8 +180,8 @@ class PowerDiagram {
     rt_.clear();
     rt_.insert(std::span<const Point>(points_), std::span<const Scalar>(point_weights_), 0, parallel());
     rt_.extract(cells_, n);
-    build_incidence();
     std::visit([&](const auto& d) { add_ghosts(d); }, domain_);
+    build_incidence();
   }
 
   void add_ghost(const Point& p, Scalar w, Index origin) {
@@ -185,8 +193,7 @@ class PowerDiagram {
     const Index total = Index(points_.size());
     rt_.insert(std::span<const Point>(points_).subspan(first), std::span<const Scalar>(point_weights_).subspan(first),
                first, parallel());
-    rt_.extract(cells_, total);
-    build_incidence();
+    rt_.extract(cells_, total, size());  // cells of ghosts only are never used
   }
 
   /// Convex domains: mirrors across the hyperplanes each cell crosses.
@@ -196,18 +203,30 @@ class PowerDiagram {
     const Index n = size();
     const auto planes = d.halfspaces();
     const Scalar tol = Scalar(1e-12) * (d.upper() - d.lower()).norm();
+    // crossed_[i * words + p / 64] bit p: a vertex of cell i lies on or beyond
+    // plane p. One circumcenter per simplex, or'ed into its real vertices.
+    const std::size_t words = (planes.size() + 63) / 64;
+    crossed_.assign(std::size_t(n) * words, 0);
+    if (cells_.dimension == D)
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.cells.size(), 1024), [&](const auto& r) {
+        std::vector<std::uint64_t> mask(words);
+        for (std::size_t c = r.begin(); c != r.end(); ++c) {
+          const auto& cell = cells_.cells[c];
+          const Point x = weighted_circumcenter<D, D, Scalar>(cell, points_, point_weights_);
+          std::fill(mask.begin(), mask.end(), 0);
+          for (std::size_t p = 0; p < planes.size(); ++p)
+            if (planes[p].signed_distance(x) > -tol) mask[p / 64] |= std::uint64_t(1) << (p % 64);
+          for (Index v : cell)
+            for (std::size_t w = 0; w < words; ++w)
+              if (mask[w]) std::atomic_ref<std::uint64_t>(crossed_[std::size_t(v) * words + w]).fetch_or(mask[w]);
+        }
+      });
     for (Index i = 0; i < n; ++i) {
       if (!cells_.present[i]) continue;
       const bool all = cells_.on_hull[i] || cells_.dimension < D;
-      std::vector<char> crossed(planes.size(), all ? 1 : 0);
-      if (!all)
-        for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k) {
-          const Point c = weighted_circumcenter<D, D, Scalar>(cells_.cells[incidence_[k]], points_, point_weights_);
-          for (std::size_t p = 0; p < planes.size(); ++p)
-            if (planes[p].signed_distance(c) > -tol) crossed[p] = 1;
-        }
       for (std::size_t p = 0; p < planes.size(); ++p)
-        if (crossed[p]) add_ghost(planes[p].reflect(sites_[i]), weights_[i], -1);
+        if (all || (crossed_[std::size_t(i) * words + p / 64] >> (p % 64) & 1))
+          add_ghost(planes[p].reflect(sites_[i]), weights_[i], -1);
     }
     insert_ghosts_from(n);
   }
@@ -264,17 +283,22 @@ class PowerDiagram {
   }
   bool periodic_copies_cover(const Point& lo, const Point& hi, Scalar margin, Scalar w_max) const {
     if (cells_.dimension < D) return false;
-    for (Index i = 0; i < size(); ++i) {
-      if (!cells_.present[i]) continue;
-      if (cells_.on_hull[i]) return false;
-      for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k) {
-        const Point c = weighted_circumcenter<D, D, Scalar>(cells_.cells[incidence_[k]], points_, point_weights_);
+    for (Index i = 0; i < size(); ++i)
+      if (cells_.present[i] && cells_.on_hull[i]) return false;
+    // One circumcenter per simplex, checked against each of its real vertices.
+    std::atomic<bool> covered = true;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.cells.size(), 1024), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k != r.end() && covered.load(std::memory_order_relaxed); ++k) {
+        const auto& cell = cells_.cells[k];
+        const Point c = weighted_circumcenter<D, D, Scalar>(cell, points_, point_weights_);
         Scalar dd = std::numeric_limits<Scalar>::max();
         for (int m = 0; m < D; ++m) dd = std::min({dd, c[m] - (lo[m] - margin), (hi[m] + margin) - c[m]});
-        if (dd <= 0 || dd * dd < (c - sites_[i]).squaredNorm() - weights_[i] + w_max) return false;
+        for (Index i : cell)
+          if (i < size() && (dd <= 0 || dd * dd < (c - sites_[i]).squaredNorm() - weights_[i] + w_max))
+            covered.store(false, std::memory_order_relaxed);
       }
-    }
-    return true;
+    });
+    return covered.load();
   }
 
   /// vertex -> incident cells, for the real sites, each list in canonical order.
@@ -310,23 +334,36 @@ class PowerDiagram {
     boundary_centroid_.assign(n, Point::Constant(nan));
     boundary_normal_.assign(n, Point::Zero());
 
+    if constexpr (D == 2 || D == 3) {  // c_σ once per simplex, for the fast 2D/3D assembly
+      centers_.resize(cells_.cells.size());
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.cells.size(), 4096), [&](const auto& r) {
+        for (std::size_t c = r.begin(); c != r.end(); ++c)
+          centers_[c] = weighted_circumcenter<D, D, Scalar>(cells_.cells[c], points_, point_weights_);
+      });
+    }
     constexpr Index grain = 256;
     const Index chunks = (n + grain - 1) / grain;
     std::vector<std::vector<FacetType>> chunk_facets(chunks);
     tbb::parallel_for(Index(0), chunks, [&](Index chunk) {
-      CellAccumulator<D, Scalar> acc;
+      MeasureScratch scratch;
       auto& out = chunk_facets[chunk];
-      for (Index i = chunk * grain; i < std::min(n, (chunk + 1) * grain); ++i) measure_cell(i, acc, out);
+      for (Index i = chunk * grain; i < std::min(n, (chunk + 1) * grain); ++i) measure_cell(i, scratch, out);
     });
-    facets_.clear();
-    std::size_t total = 0;
-    for (const auto& c : chunk_facets) total += c.size();
-    facets_.reserve(total);
-    for (const auto& c : chunk_facets) facets_.insert(facets_.end(), c.begin(), c.end());
+    std::vector<std::size_t> offset(chunks + 1, 0);
+    for (Index c = 0; c < chunks; ++c) offset[c + 1] = offset[c] + chunk_facets[c].size();
+    facets_.resize(offset[chunks]);
+    tbb::parallel_for(Index(0), chunks, [&](Index c) {
+      std::copy(chunk_facets[c].begin(), chunk_facets[c].end(), facets_.begin() + offset[c]);
+    });
     std::visit([&](const auto& d) { clip_to_domain(d); }, domain_);
   }
 
-  void measure_cell(Index i, CellAccumulator<D, Scalar>& acc, std::vector<FacetType>& out) {
+  struct MeasureScratch {
+    CellAccumulator<D, Scalar> acc;
+    std::conditional_t<(D == 2 || D == 3), CellAssembler<D, Scalar>, char> assembler;
+  };
+  void measure_cell(Index i, MeasureScratch& scratch, std::vector<FacetType>& out) {
+    auto& acc = scratch.acc;
     const Index n = size();
     if (!cells_.present[i]) {
       hidden_[i] = 1;
@@ -335,8 +372,14 @@ class PowerDiagram {
     if (cells_.on_hull[i])
       throw numerical_error("PowerDiagram: site " + std::to_string(i) + " has an unbounded clipped cell (internal error)");
     acc.reset();
-    for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k)
-      accumulate_flags<D, D, Scalar>(i, cells_.cells[incidence_[k]], points_, point_weights_, acc);
+    if constexpr (D == 2 || D == 3) {
+      const std::span<const Index> incident(incidence_.data() + incidence_begin_[i],
+                                            std::size_t(incidence_begin_[i + 1] - incidence_begin_[i]));
+      scratch.assembler.assemble(i, incident, cells_.cells, cells_.orientation, centers_, points_, point_weights_, acc);
+    } else {
+      for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k)
+        accumulate_flags<D, D, Scalar>(i, cells_.cells[incidence_[k]], points_, point_weights_, acc);
+    }
     volume_[i] = acc.volume;
     second_moment_[i] = acc.second_moment;
     centroid_[i] = acc.moment / acc.volume;
@@ -398,7 +441,10 @@ class PowerDiagram {
     tbb::parallel_for(Index(0), n, [&](Index i) {
       if (hidden_[i]) return;
       auto [poly, labels] = convex_cell_polygon(i);
+      for (auto& l : labels)
+        if (l >= n) l = -1;  // mirror ghost: an edge on the bounding box
       const auto m = d.clip_cell_measures(sites_[i], poly, labels);
+      hidden_[i] = m.area > 0 ? 0 : 1;  // the cell may lie outside Ω (weights)
       volume_[i] = m.area;
       second_moment_[i] = m.second_moment;
       centroid_[i] = m.area > 0 ? Point(m.moment / m.area) : Point::Constant(std::numeric_limits<Scalar>::quiet_NaN());
@@ -407,16 +453,17 @@ class PowerDiagram {
       boundary_centroid_[i] = m.boundary_length > 0 ? Point(m.boundary_moment / m.boundary_length)
                                                     : Point::Constant(std::numeric_limits<Scalar>::quiet_NaN());
       neighbour_count_[i] = 0;
-      for (const auto& s : m.segments) {
+      const Scalar length_tol = Scalar(1e-12) * std::sqrt(std::abs(m.area));
+      for (const auto& s : m.segments) {  // one segment per neighbour (pieces merged)
         if (s.label < 0 || s.label >= n) continue;
-        if (s.length > 0) ++neighbour_count_[i];
+        if (s.length > length_tol) ++neighbour_count_[i];
         if (s.label < i) continue;
         FacetType f;
         f.i = i;
         f.j = s.label;
         f.area = s.length;
         f.length = (sites_[s.label] - sites_[i]).norm();
-        f.centroid = s.moment / s.length;
+        f.centroid = s.length > 0 ? Point(s.moment / s.length) : Point((sites_[i] + sites_[s.label]) / 2);
         f.shift = Point::Zero();
         per_site[i].push_back(f);
       }
@@ -473,6 +520,8 @@ class PowerDiagram {
   RegularTriangulation<D, Traits> rt_;
   TriangulationCells<D> cells_;
   std::vector<Index> incidence_begin_, incidence_;
+  std::vector<std::uint64_t> crossed_;  // add_ghosts: planes crossed by each cell
+  PointList<D, Scalar> centers_;        // D <= 3: weighted circumcenter of cells_.cells[c]
   // results
   std::vector<Scalar> volume_, second_moment_, boundary_area_;
   PointList<D, Scalar> centroid_, boundary_centroid_, boundary_normal_;

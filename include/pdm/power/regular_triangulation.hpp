@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <utility>
@@ -44,12 +45,34 @@ struct TriangulationCells {
   std::vector<Simplex<D>> cells;      ///< finite full cells, vertex indices ascending
   std::vector<char> present;          ///< present[k]: point k is a vertex
   std::vector<char> on_hull;          ///< on_hull[k]: vertex k touches an infinite cell
+  /// 2D/3D: orientation[c] = ±1, the sign of the orientation of cells[c] in
+  /// ascending vertex order (CGAL's finite cells are positively oriented).
+  std::vector<signed char> orientation;
 };
 
 namespace detail {
 template <int D>
 void finish_cells(TriangulationCells<D>& out) {
   for (auto& c : out.cells) std::sort(c.begin(), c.end());
+}
+/// Sorts positively oriented cells and records the parity of each sort.
+template <int D>
+void finish_oriented_cells(TriangulationCells<D>& out) {
+  out.orientation.resize(out.cells.size());
+  for (std::size_t k = 0; k < out.cells.size(); ++k) {
+    auto& c = out.cells[k];
+    signed char sign = 1;
+    for (int a = 1; a <= D; ++a)  // insertion sort, one sign flip per swap
+      for (int b = a; b > 0 && c[b] < c[b - 1]; --b) std::swap(c[b], c[b - 1]), sign = static_cast<signed char>(-sign);
+    out.orientation[k] = sign;
+  }
+}
+constexpr Index keep_all = std::numeric_limits<Index>::max();
+template <std::size_t N>
+bool has_vertex_below(const std::array<Index, N>& c, Index keep_below) {
+  for (Index v : c)
+    if (v < keep_below) return true;
+  return false;
 }
 }  // namespace detail
 
@@ -77,24 +100,28 @@ class RegularTriangulation<2, Traits> {
                       first + Index(k));
     rt_.insert(wp.begin(), wp.end());
   }
-  void extract(TriangulationCells<2>& out, Index total) const {
+  /// Finite cells with at least one vertex index below keep_below.
+  void extract(TriangulationCells<2>& out, Index total, Index keep_below = detail::keep_all) const {
     out.dimension = rt_.dimension();
     out.present.assign(total, 0);
     out.on_hull.assign(total, 0);
     out.cells.clear();
+    out.orientation.clear();
     for (auto v : rt_.finite_vertex_handles()) out.present[v->info()] = 1;
     if (rt_.dimension() < 2) {
       for (auto v : rt_.finite_vertex_handles()) out.on_hull[v->info()] = 1;
       return;
     }
     out.cells.reserve(rt_.number_of_faces());
-    for (auto f : rt_.finite_face_handles())
-      out.cells.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+    for (auto f : rt_.finite_face_handles()) {
+      const Simplex<2> s{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
+      if (detail::has_vertex_below(s, keep_below)) out.cells.push_back(s);
+    }
     auto c = rt_.incident_vertices(rt_.infinite_vertex()), done = c;
     do {
       if (!rt_.is_infinite(c)) out.on_hull[c->info()] = 1;
     } while (++c != done);
-    detail::finish_cells(out);
+    detail::finish_oriented_cells(out);
   }
 };
 
@@ -104,45 +131,79 @@ class RegularTriangulation<3, Traits> {
   using K = typename Traits::Kernel;
   using Vb = CGAL::Triangulation_vertex_base_with_info_3<Index, K, CGAL::Regular_triangulation_vertex_base_3<K>>;
   using Cb = CGAL::Regular_triangulation_cell_base_3<K>;
-  using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb, CGAL::Parallel_tag>;
-  using RT = CGAL::Regular_triangulation_3<K, Tds>;
-  std::unique_ptr<typename RT::Lock_data_structure> lock_;
-  std::unique_ptr<RT> rt_ = std::make_unique<RT>();
+  template <class Tag>
+  using RTof = CGAL::Regular_triangulation_3<K, CGAL::Triangulation_data_structure_3<Vb, Cb, Tag>>;
+  // The concurrent containers of the parallel data structure cost ~10-20% when
+  // inserting on one thread: a sequential triangulation is used then.
+  using RTs = RTof<CGAL::Sequential_tag>;
+  using RTp = RTof<CGAL::Parallel_tag>;
+  std::unique_ptr<typename RTp::Lock_data_structure> lock_;
+  std::unique_ptr<RTs> seq_;
+  std::unique_ptr<RTp> par_;
 
- public:
-  void clear() { rt_ = std::make_unique<RT>(); lock_.reset(); }
-  void insert(std::span<const Vec<3>> points, std::span<const double> weights, Index first, bool parallel) {
-    if (parallel && rt_->number_of_vertices() == 0 && points.size() > 1000) {
-      CGAL::Bbox_3 box;
-      for (const auto& p : points) box += CGAL::Bbox_3(p[0], p[1], p[2], p[0], p[1], p[2]);
-      lock_ = std::make_unique<typename RT::Lock_data_structure>(box, 50);
-      rt_ = std::make_unique<RT>(lock_.get());
-    }
+  template <class RT>
+  static void insert_into(RT& rt, std::span<const Vec<3>> points, std::span<const double> weights, Index first) {
     std::vector<std::pair<typename RT::Weighted_point, Index>> wp;
     wp.reserve(points.size());
     for (std::size_t k = 0; k < points.size(); ++k)
       wp.emplace_back(typename RT::Weighted_point(typename K::Point_3(points[k][0], points[k][1], points[k][2]), weights[k]),
                       first + Index(k));
-    rt_->insert(wp.begin(), wp.end());
+    rt.insert(wp.begin(), wp.end());
   }
-  void extract(TriangulationCells<3>& out, Index total) const {
-    const RT& rt = *rt_;
+  template <class RT>
+  static void extract_from(const RT& rt, TriangulationCells<3>& out, Index total, Index keep_below) {
     out.dimension = rt.dimension();
     out.present.assign(total, 0);
     out.on_hull.assign(total, 0);
     out.cells.clear();
+    out.orientation.clear();
     for (auto v : rt.finite_vertex_handles()) out.present[v->info()] = 1;
     if (rt.dimension() < 3) {
       for (auto v : rt.finite_vertex_handles()) out.on_hull[v->info()] = 1;
       return;
     }
-    out.cells.reserve(rt.number_of_finite_cells());
-    for (auto c : rt.finite_cell_handles())
-      out.cells.push_back({c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()});
+    out.cells.reserve(rt.number_of_cells());
+    for (auto c : rt.finite_cell_handles()) {
+      const Simplex<3> s{c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()};
+      if (detail::has_vertex_below(s, keep_below)) out.cells.push_back(s);
+    }
     std::vector<typename RT::Vertex_handle> hull;
     rt.adjacent_vertices(rt.infinite_vertex(), std::back_inserter(hull));
     for (auto v : hull) out.on_hull[v->info()] = 1;
-    detail::finish_cells(out);
+    detail::finish_oriented_cells(out);
+  }
+
+ public:
+  void clear() {
+    seq_.reset();
+    par_.reset();
+    lock_.reset();
+  }
+  /// The first insertion after clear() picks CGAL's parallel insertion (lock
+  /// grid over the points' bounding box) when `parallel` and there are enough points.
+  void insert(std::span<const Vec<3>> points, std::span<const double> weights, Index first, bool parallel) {
+    if (!seq_ && !par_) {
+      if (parallel && points.size() > 1000) {
+        CGAL::Bbox_3 box;
+        for (const auto& p : points) box += CGAL::Bbox_3(p[0], p[1], p[2], p[0], p[1], p[2]);
+        lock_ = std::make_unique<typename RTp::Lock_data_structure>(box, 50);
+        par_ = std::make_unique<RTp>(lock_.get());
+      } else {
+        seq_ = std::make_unique<RTs>();
+      }
+    }
+    if (par_)
+      insert_into(*par_, points, weights, first);
+    else
+      insert_into(*seq_, points, weights, first);
+  }
+  void extract(TriangulationCells<3>& out, Index total, Index keep_below = detail::keep_all) const {
+    if (par_)
+      extract_from(*par_, out, total, keep_below);
+    else if (seq_)
+      extract_from(*seq_, out, total, keep_below);
+    else
+      extract_from(RTs(), out, total, keep_below);
   }
 };
 
@@ -182,7 +243,7 @@ class RegularTriangulation {
       }
     }
   }
-  void extract(TriangulationCells<D>& out, Index total) const {
+  void extract(TriangulationCells<D>& out, Index total, Index keep_below = detail::keep_all) const {
     out.dimension = rt_.current_dimension();
     out.present.assign(total, 0);
     out.on_hull.assign(total, 0);
@@ -200,7 +261,7 @@ class RegularTriangulation {
       }
       Simplex<D> s;
       for (int k = 0; k <= D; ++k) s[k] = c->vertex(k)->data();
-      out.cells.push_back(s);
+      if (detail::has_vertex_below(s, keep_below)) out.cells.push_back(s);
     }
     detail::finish_cells(out);
   }
