@@ -27,6 +27,7 @@
 // shift terms Σ_j A_ij/l_ij shift_ij (closedness of each cell).
 // Cells of zero volume get zero rows in G and L (never divided by).
 #include <Eigen/Sparse>
+#include <algorithm>
 #include <span>
 #include <string>
 #include <vector>
@@ -99,23 +100,66 @@ void apply_dirichlet_square(SparseMatrix<Scalar>& a, std::span<const char> mask)
   a += id;
 }
 
+/// Δ assembled column by column (it is rebuilt at every Newton step of the
+/// capacity solver, so it avoids the triplet sort): each facet adds A/l to the
+/// diagonal of both ends and -A/l off the diagonal; repeated pairs (periodic
+/// images) are merged, self-facets (i = j) cancel.
 template <int D, class Scalar>
 SparseMatrix<Scalar> assemble_laplacian(Index n, const FacetView<D, Scalar>& v, std::span<const char> mask) {
   check_mask(mask, n);
-  std::vector<Eigen::Triplet<Scalar>> t;
-  t.reserve(4 * v.facets.size());
+  using StorageIndex = typename SparseMatrix<Scalar>::StorageIndex;
+  std::vector<Index> start(n + 1, 0);
+  for (std::size_t k = 0; k < v.facets.size(); ++k) {
+    const auto& f = v.facets[k];
+    if (v.area(k) == 0 || f.i == f.j) continue;
+    ++start[f.i + 1];
+    ++start[f.j + 1];
+  }
+  for (Index i = 0; i < n; ++i) start[i + 1] += start[i] + 1;  // + the diagonal
+  std::vector<StorageIndex> rows(start[n]);
+  std::vector<Scalar> vals(start[n], Scalar(0));
+  std::vector<Index> fill(n);
+  for (Index i = 0; i < n; ++i) {
+    rows[start[i]] = StorageIndex(i);
+    fill[i] = start[i] + 1;
+  }
   for (std::size_t k = 0; k < v.facets.size(); ++k) {
     const auto& f = v.facets[k];
     const Scalar a = v.area(k);
-    if (a == 0) continue;
+    if (a == 0 || f.i == f.j) continue;
     const Scalar w = a / f.length;  // (2.17)
-    t.emplace_back(f.i, f.i, w);
-    t.emplace_back(f.j, f.j, w);
-    t.emplace_back(f.i, f.j, -w);
-    t.emplace_back(f.j, f.i, -w);
+    vals[start[f.i]] += w;
+    vals[start[f.j]] += w;
+    rows[fill[f.i]] = StorageIndex(f.j), vals[fill[f.i]++] = -w;
+    rows[fill[f.j]] = StorageIndex(f.i), vals[fill[f.j]++] = -w;
+  }
+  // Sort each (short) column by row and merge repeated rows.
+  std::vector<Index> size(n);
+  for (Index c = 0; c < n; ++c) {
+    const Index b = start[c], e = start[c + 1];
+    for (Index x = b + 1; x < e; ++x)  // insertion sort: columns hold ~7 entries
+      for (Index y = x; y > b && rows[y - 1] > rows[y]; --y) std::swap(rows[y - 1], rows[y]), std::swap(vals[y - 1], vals[y]);
+    Index out = b;
+    for (Index x = b; x < e; ++x) {
+      if (out > b && rows[out - 1] == rows[x])
+        vals[out - 1] += vals[x];
+      else
+        rows[out] = rows[x], vals[out++] = vals[x];
+    }
+    size[c] = out - b;
   }
   SparseMatrix<Scalar> l(n, n);
-  l.setFromTriplets(t.begin(), t.end());
+  Index nnz = 0;
+  for (Index c = 0; c < n; ++c) nnz += size[c];
+  l.resizeNonZeros(nnz);
+  Index pos = 0;
+  for (Index c = 0; c < n; ++c) {
+    l.outerIndexPtr()[c] = StorageIndex(pos);
+    std::copy(rows.begin() + start[c], rows.begin() + start[c] + size[c], l.innerIndexPtr() + pos);
+    std::copy(vals.begin() + start[c], vals.begin() + start[c] + size[c], l.valuePtr() + pos);
+    pos += size[c];
+  }
+  l.outerIndexPtr()[n] = StorageIndex(pos);
   apply_dirichlet_square(l, mask);
   return l;
 }

@@ -1,0 +1,378 @@
+#pragma once
+// Capacity-constrained complexes (2.19-2.22, 3.4.2): the weights w that give
+// every cell its target measure V̄_i under a density ρ, by damped Newton on
+// the concave energy F (2.19/3.6), whose gradient is V̄ - V^ρ (2.20) and
+// Hessian -½Δ^ρ (2.21):
+//
+//   ½Δ^ρ δw = V̄ - V^ρ                                        (2.22)
+//
+// solved by sparse Cholesky (SpdSolver: CHOLMOD, or Eigen's LDLT), the
+// additive gauge fixed by pinning one weight per connected component, and the
+// step damped by the rule of Kitagawa, Mérigot & Thibert (JEMS 2019): t = 1,
+// halved until every cell keeps a mass >= ε0 = ½ min(min V̄, min V^ρ(w_0)) and
+// ‖V̄ - V^ρ‖ has decreased by the factor (1 - t/2). This converges globally
+// (for a density whose support is connected) and quadratically near the
+// solution.
+//
+// Starting points: the current weights, or zero (options.start_from_zero).
+// A start with hidden sites or empty cells falls back to zero weights; if some
+// cell still has no mass (a zero-density region), the solver continues on
+// ρ + ε ρ̄ (ρ̄ = mean density, ε = 1, 0.1, ...) and returns to ρ as soon as
+// every cell has mass, which also rescues a line search that stalls on a
+// density with disconnected support.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <numeric>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "pdm/density/measures.hpp"
+#include "pdm/density/uniform.hpp"
+#include "pdm/operators/operators.hpp"
+#include "pdm/solvers/spd_solver.hpp"
+
+namespace pdm {
+
+struct CapacityOptions {
+  /// Stop when max_i |V_i^ρ - V̄_i| / V̄_i <= tolerance.
+  double tolerance = 1e-10;
+  /// Newton iterations, all continuation stages included.
+  int max_iterations = 60;
+  /// Start from w = 0 instead of the complex's current weights.
+  bool start_from_zero = false;
+  /// Targets are accepted when |Σ V̄ - |Ω|^ρ| <= target_tolerance |Ω|^ρ (then
+  /// rescaled to sum to |Ω|^ρ exactly); otherwise pdm::invalid_input.
+  double target_tolerance = 1e-8;
+  /// Step halvings before a line search gives up.
+  int max_halvings = 40;
+  /// Throw pdm::numerical_error when the solve does not converge (otherwise
+  /// return with converged = false and a message).
+  bool throw_on_failure = true;
+};
+
+struct CapacityResult {
+  bool converged = false;
+  int iterations = 0;              ///< Newton steps taken (accepted)
+  int diagram_updates = 0;         ///< complex updates, line-search trials included
+  int continuation_stages = 0;     ///< stages on ρ + ερ̄ (0: plain Newton on ρ)
+  int symbolic_analyses = 0;       ///< sparsity-pattern analyses by the linear solver
+  double max_relative_error = 0;   ///< max_i |V_i^ρ - V̄_i| / V̄_i at the end
+  std::vector<double> error_history;     ///< max relative error before each step, and at the end
+  std::vector<double> residual_history;  ///< ‖V̄ - V^ρ‖₂, same points
+  std::vector<double> step_history;      ///< accepted damping factor t of each step
+  double seconds_total = 0, seconds_update = 0, seconds_measure = 0, seconds_assembly = 0, seconds_factorization = 0,
+         seconds_solve = 0;
+  std::string message;
+};
+
+namespace detail {
+
+inline std::string sci(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", x);
+  return buf;
+}
+
+struct Stopwatch {
+  using clock = std::chrono::steady_clock;
+  clock::time_point t0 = clock::now();
+  double lap() {
+    const auto t = clock::now();
+    const double s = std::chrono::duration<double>(t - t0).count();
+    t0 = t;
+    return s;
+  }
+};
+
+/// One cell per connected component of the graph of facets with positive
+/// mass; isolated cells (no such facet) are listed separately.
+template <Complex C>
+void laplacian_components(const C& c, const std::vector<typename C::Scalar>& facet_mass, std::vector<Index>& root) {
+  const Index n = c.size();
+  root.resize(n);
+  std::iota(root.begin(), root.end(), Index(0));
+  auto find = [&](Index i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  const auto facets = c.facets();
+  for (std::size_t k = 0; k < facets.size(); ++k) {
+    if (!(facet_mass[k] > 0) || facets[k].i == facets[k].j) continue;
+    const Index a = find(facets[k].i), b = find(facets[k].j);
+    if (a != b) root[std::max(a, b)] = std::min(a, b);
+  }
+  for (Index i = 0; i < n; ++i) root[i] = find(i);
+}
+
+}  // namespace detail
+
+/// Solves for the weights of `c` that give cell i the mass targets[i] under
+/// `density`; leaves c updated at the solution. Targets must be positive and
+/// sum to |Ω|^ρ (relative tolerance options.target_tolerance).
+template <MutableComplex C, class Rho = Uniform>
+  requires DensityFor<Rho, C>
+CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> targets, const Rho& density = {},
+                                const CapacityOptions& options = {}) {
+  using Scalar = typename C::Scalar;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  constexpr bool uniform = std::is_same_v<Rho, Uniform>;
+  detail::Stopwatch total, watch;
+  CapacityResult result;
+  const Index n = c.size();
+
+  // ---- targets
+  if (Index(targets.size()) != n)
+    throw invalid_input("solve_capacities: " + std::to_string(targets.size()) + " targets for " + std::to_string(n) +
+                        " cells");
+  Scalar target_sum = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (!std::isfinite(targets[i]) || !(targets[i] > 0))
+      throw invalid_input("solve_capacities: target " + std::to_string(i) + " is " + std::to_string(targets[i]) +
+                          "; targets must be positive and finite");
+    target_sum += targets[i];
+  }
+
+  std::vector<Scalar> w(n);
+  for (Index i = 0; i < n; ++i) w[i] = options.start_from_zero ? Scalar(0) : Scalar(c.weight(i));
+  auto update = [&](const std::vector<Scalar>& weights) {
+    watch.lap();
+    ++result.diagram_updates;
+    try {
+      c.set_weights(std::span<const Scalar>(weights));
+      c.update();
+    } catch (const numerical_error&) {  // e.g. weights too spread for a periodic diagram
+      result.seconds_update += watch.lap();
+      return false;
+    }
+    result.seconds_update += watch.lap();
+    return true;
+  };
+  auto measure_now = [&]() {
+    watch.lap();
+    auto m = measure(c, density, capacity_parts);
+    result.seconds_measure += watch.lap();
+    return m;
+  };
+  if (options.start_from_zero && !update(w))
+    throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
+  auto m = measure_now();
+
+  const Scalar total_mass = m.total_mass();
+  if (!(total_mass > 0) || !std::isfinite(total_mass))
+    throw invalid_input("solve_capacities: the density has no mass over the domain (|Ω|^ρ = " +
+                        std::to_string(total_mass) + ")");
+  if (std::abs(target_sum - total_mass) > options.target_tolerance * total_mass)
+    throw invalid_input("solve_capacities: the targets sum to " + std::to_string(target_sum) +
+                        " but the domain has measure |Ω|^ρ = " + std::to_string(total_mass) +
+                        " (relative difference " + std::to_string(std::abs(target_sum - total_mass) / total_mass) +
+                        ", tolerance " + std::to_string(options.target_tolerance) + ")");
+  std::vector<Scalar> target(n);
+  for (Index i = 0; i < n; ++i) target[i] = targets[i] * (total_mass / target_sum);
+
+  // Uniform measures of the current complex, for the ρ + ερ̄ continuation.
+  std::vector<Scalar> volume, area;
+  Scalar domain_volume = 0;
+  auto uniform_parts = [&]() {
+    volume.resize(n);
+    for (Index i = 0; i < n; ++i) volume[i] = c.is_hidden(i) ? Scalar(0) : Scalar(c.volume(i));
+    const auto facets = c.facets();
+    area.resize(facets.size());
+    for (std::size_t k = 0; k < facets.size(); ++k) area[k] = facets[k].area;
+  };
+
+  SpdSolver<Scalar> solver;
+  std::vector<Index> root;
+  auto max_error = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {
+    Scalar e = 0;
+    for (Index i = 0; i < n; ++i) e = std::max(e, std::abs(mass[i] - tgt[i]) / tgt[i]);
+    return e;
+  };
+  auto residual_norm = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {
+    Scalar s = 0;
+    for (Index i = 0; i < n; ++i) s += (tgt[i] - mass[i]) * (tgt[i] - mass[i]);
+    return std::sqrt(s);
+  };
+  auto min_mass = [&](const std::vector<Scalar>& mass) { return *std::min_element(mass.begin(), mass.end()); };
+
+  // Measures of ρ + floor (floor = ερ̄), in place.
+  auto add_floor = [&](DensityMeasures<C::dimension, Scalar>& mm, Scalar floor) {
+    if (floor == 0) return;
+    uniform_parts();
+    for (Index i = 0; i < n; ++i) mm.mass[i] += floor * volume[i];
+    for (std::size_t k = 0; k < area.size(); ++k) mm.facet_mass[k] += floor * area[k];
+  };
+
+  enum class Outcome { converged, stalled, out_of_iterations };
+  // Damped Newton on ρ + floor from the complex's current state; mm holds the
+  // measures of ρ on entry, of ρ + floor on exit.
+  auto newton = [&](DensityMeasures<C::dimension, Scalar>& mm, Scalar floor, Scalar tol) -> Outcome {
+    std::vector<Scalar> tgt = target;
+    if (floor != 0) {
+      for (Index i = 0; i < n; ++i) tgt[i] = target[i] * (total_mass + floor * domain_volume) / total_mass;
+    }
+    add_floor(mm, floor);
+    const Scalar eps0 = Scalar(0.5) * std::min(*std::min_element(tgt.begin(), tgt.end()), min_mass(mm.mass));
+    Scalar norm = residual_norm(mm.mass, tgt);
+    for (;;) {
+      const Scalar err = max_error(mm.mass, tgt);
+      if (floor == 0) {
+        result.error_history.push_back(double(err));
+        result.residual_history.push_back(double(norm));
+      }
+      if (err <= tol) return Outcome::converged;
+      if (result.iterations >= options.max_iterations) return Outcome::out_of_iterations;
+      // (2.22) ½Δ^ρ δw = V̄ - V^ρ, one weight pinned per component.
+      watch.lap();
+      SparseMatrix<Scalar> h = laplacian(c, mm);
+      h *= Scalar(0.5);
+      detail::laplacian_components(c, mm.facet_mass, root);
+      Vector rhs(n);
+      for (Index i = 0; i < n; ++i) rhs[i] = tgt[i] - mm.mass[i];
+      {
+        // Σ_i (V̄_i - V_i) vanishes only up to the round-off of the measures;
+        // project the right-hand side onto the range of Δ^ρ (zero mean per
+        // component) so that this noise is spread over all cells instead of
+        // landing on the pinned one.
+        std::vector<Scalar> sum(n, Scalar(0));
+        std::vector<Index> count(n, 0);
+        for (Index i = 0; i < n; ++i) sum[root[i]] += rhs[i], ++count[root[i]];
+        for (Index i = 0; i < n; ++i) rhs[i] -= sum[root[i]] / Scalar(count[root[i]]);
+        std::vector<Index> pin(n, -1);  // per component root: the cell with the largest diagonal
+        std::vector<Scalar> best(n, Scalar(-1));
+        for (Index i = 0; i < n; ++i) {
+          const Scalar d = h.coeff(i, i);
+          if (d > best[root[i]]) best[root[i]] = d, pin[root[i]] = i;
+        }
+        for (Index i = 0; i < n; ++i) {
+          if (root[i] != i) continue;
+          const Index p = pin[i];
+          if (best[i] > 0) {
+            h.coeffRef(p, p) += best[i];
+          } else {  // an isolated cell: Newton cannot move it
+            h.coeffRef(p, p) = Scalar(1);
+            rhs[p] = 0;
+          }
+        }
+        h.makeCompressed();
+      }
+      result.seconds_assembly += watch.lap();
+      const bool factored = solver.factorize(h);
+      result.seconds_factorization += watch.lap();
+      if (!factored) return Outcome::stalled;
+      const Vector dw = solver.solve(rhs);
+      result.seconds_solve += watch.lap();
+      // Kitagawa-Mérigot-Thibert damping.
+      const std::vector<Scalar> w0 = w;
+      Scalar t = 1;
+      bool accepted = false;
+      for (int halving = 0; halving <= options.max_halvings; ++halving, t /= 2) {
+        for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * dw[i];
+        if (!update(w)) continue;
+        mm = measure_now();
+        add_floor(mm, floor);
+        const Scalar trial = residual_norm(mm.mass, tgt);
+        if (min_mass(mm.mass) >= eps0 && trial <= (1 - t / 2) * norm) {
+          norm = trial;
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) {
+        w = w0;
+        if (!update(w)) throw numerical_error("solve_capacities: cannot rebuild the complex at accepted weights");
+        mm = measure_now();
+        return Outcome::stalled;
+      }
+      ++result.iterations;
+      result.step_history.push_back(double(t));
+    }
+    return Outcome::converged;
+  };
+  // The measures of ρ alone at the current state, after a stage on ρ + floor.
+  auto remeasure = [&]() { m = measure_now(); };
+
+  auto finish = [&](bool ok, std::string message) {
+    result.converged = ok;
+    result.max_relative_error = double(max_error(m.mass, target));
+    result.symbolic_analyses = solver.analyses();
+    result.message = std::move(message);
+    if (!ok) {
+      result.message += "; error history:";
+      for (double e : result.error_history) result.message += " " + detail::sci(e);
+    }
+    result.seconds_total = total.lap();
+    if (!ok && options.throw_on_failure) throw numerical_error("solve_capacities: " + result.message);
+    return result;
+  };
+
+  // ---- a start where every cell has mass
+  if (min_mass(m.mass) <= 0) {
+    const bool zero = std::all_of(w.begin(), w.end(), [](Scalar x) { return x == 0; });
+    if (!zero) {
+      std::fill(w.begin(), w.end(), Scalar(0));
+      if (!update(w)) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
+      m = measure_now();
+    }
+  }
+  if (min_mass(m.mass) > 0) {
+    const Outcome o = newton(m, 0, Scalar(options.tolerance));
+    if (o == Outcome::converged) return finish(true, "converged");
+    if (o == Outcome::out_of_iterations)
+      return finish(false, "no convergence in " + std::to_string(options.max_iterations) +
+                               " Newton iterations (max relative error " +
+                               detail::sci(double(max_error(m.mass, target))) + ")");
+  }
+  if constexpr (uniform) {
+    if (min_mass(m.mass) <= 0)
+      return finish(false, "cell " + std::to_string(std::min_element(m.mass.begin(), m.mass.end()) - m.mass.begin()) +
+                               " has no volume even with zero weights");
+    return finish(false, "the Newton line search stalled (max relative error " +
+                             detail::sci(double(max_error(m.mass, target))) + ")");
+  } else {
+    // ---- continuation on ρ + ερ̄: every cell has mass for ε > 0.
+    if (std::any_of(w.begin(), w.end(), [](Scalar x) { return x != 0; }) && min_mass(m.mass) <= 0) {
+      std::fill(w.begin(), w.end(), Scalar(0));
+      if (!update(w)) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
+      m = measure_now();
+    }
+    uniform_parts();
+    domain_volume = std::accumulate(volume.begin(), volume.end(), Scalar(0));
+    const Scalar mean_density = total_mass / domain_volume;
+    for (Scalar eps = 1; eps >= Scalar(1e-12); eps /= 10) {
+      ++result.continuation_stages;
+      std::vector<Scalar> saved = w;
+      const Outcome o = newton(m, eps * mean_density, std::max(Scalar(options.tolerance), Scalar(1e-2) * eps));
+      remeasure();
+      if (o == Outcome::out_of_iterations) break;
+      if (o == Outcome::stalled) continue;
+      if (min_mass(m.mass) <= 0) continue;
+      saved = w;
+      const Outcome plain = newton(m, 0, Scalar(options.tolerance));
+      if (plain == Outcome::converged) return finish(true, "converged (after " +
+                                                               std::to_string(result.continuation_stages) +
+                                                               " continuation stages on rho + eps)");
+      if (plain == Outcome::out_of_iterations) break;
+      w = saved;
+      if (!update(w)) throw numerical_error("solve_capacities: cannot rebuild the complex at accepted weights");
+      remeasure();
+    }
+    return finish(false, "no convergence: some cells cannot reach their targets (zero-density regions or a "
+                         "density with disconnected support); max relative error " +
+                             detail::sci(double(max_error(m.mass, target))));
+  }
+}
+
+/// Convenience: equal targets |Ω|^ρ / n for every cell.
+template <MutableComplex C, class Rho = Uniform>
+  requires DensityFor<Rho, C>
+CapacityResult solve_equal_capacities(C& c, const Rho& density = {}, const CapacityOptions& options = {}) {
+  using Scalar = typename C::Scalar;
+  const Scalar total = measure(c, density, MeasureParts::mass).total_mass();
+  std::vector<Scalar> targets(c.size(), total / Scalar(c.size()));
+  return solve_capacities(c, std::span<const Scalar>(targets), density, options);
+}
+
+}  // namespace pdm

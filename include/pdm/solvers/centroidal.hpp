@@ -1,0 +1,237 @@
+#pragma once
+// Centroidal power diagrams (2.23-2.25, 3.4.3): sites q minimising F^ρ(q, w)
+// at fixed weights, i.e. q_i = b_i^ρ, optionally alternating with the capacity
+// solve (the loop of Algorithm 1, lines 3-18, without regularity breaking):
+//
+//   lloyd             q_i <- b_i^ρ (F^ρ decreases at fixed weights)
+//   gradient_descent  q <- q - β ∇_q F^ρ, β adapted by Armijo backtracking (3.4.3)
+//   newton            (Hess_q F^ρ) δq = -∇_q F^ρ with the closed-form Hessian
+//                     (2.25), shifted when not positive definite, Armijo damping
+//   schedule          Algorithm 1: Lloyd until ‖∇_q F‖ <= lloyd_tolerance, then
+//                     gradient descent
+//
+// Stopping: ‖∇_q F^ρ‖ <= gradient_tolerance · √n · m · h, with m = |Ω|^ρ / n
+// the mean capacity and h = (|Ω| / n)^{1/D} the mean spacing; for ρ = 1 in 2D
+// this is exactly Algorithm 1's ‖∇_q F‖ <= 0.1 √(n m³). The normalised value
+// ‖∇_q F‖ / (√n m h) is about twice the RMS distance |q_i - b_i| in units of h.
+#include <chrono>
+#include <cmath>
+#include <span>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "pdm/solvers/capacity.hpp"
+#include "pdm/solvers/energy.hpp"
+
+namespace pdm {
+
+enum class CentroidalMethod { lloyd, gradient_descent, newton, schedule };
+
+struct CentroidalOptions {
+  CentroidalMethod method = CentroidalMethod::lloyd;
+  /// Alternate every step with solve_capacities (Algorithm 1).
+  bool enforce_capacities = false;
+  /// Capacity targets V̄ (empty: equal, |Ω|^ρ / n); also the V̄ of F^ρ.
+  std::vector<double> targets;
+  /// Stop when ‖∇_q F^ρ‖ <= gradient_tolerance · √n m h (Algorithm 1: 0.1).
+  double gradient_tolerance = 0.1;
+  /// `schedule`: Lloyd steps until ‖∇_q F^ρ‖ <= lloyd_tolerance · √n m h (Algorithm 1: 0.2).
+  double lloyd_tolerance = 0.2;
+  int max_iterations = 200;
+  double armijo = 1e-4;   ///< sufficient-decrease constant c1
+  int max_halvings = 30;
+  CapacityOptions capacity;
+};
+
+struct CentroidalResult {
+  bool converged = false;
+  int iterations = 0;                    ///< position steps taken
+  int capacity_iterations = 0;           ///< Newton steps of all capacity solves
+  std::vector<double> energy_history;    ///< F^ρ before each step, and at the end
+  std::vector<double> gradient_history;  ///< ‖∇_q F^ρ‖ / (√n m h), same points
+  double seconds_total = 0, seconds_capacity = 0;
+  std::string message;
+};
+
+namespace detail {
+
+/// Puts trial sites into the domain: wraps on a torus; false if a site left a
+/// bounded domain (or touches its boundary).
+template <class C, class Points>
+bool place_sites(const C& c, Points& q) {
+  if constexpr (requires { c.domain(); }) {
+    return std::visit(
+        [&](const auto& d) {
+          using Dom = std::decay_t<decltype(d)>;
+          for (auto& p : q) {
+            if (!is_finite(p)) return false;
+            if constexpr (Dom::is_periodic) {
+              p = d.wrap(p);
+            } else {
+              if (!d.contains(p)) return false;
+              if constexpr (requires { d.halfspaces(); })
+                for (const auto& h : d.halfspaces())
+                  if (!(h.signed_distance(p) < 0)) return false;
+            }
+          }
+          return true;
+        },
+        c.domain());
+  } else {
+    for (const auto& p : q)
+      if (!is_finite(p)) return false;
+    return true;
+  }
+}
+
+}  // namespace detail
+
+/// Moves the sites of `c` towards a centroidal power diagram of `density`.
+template <MovableComplex C, class Rho = Uniform>
+  requires DensityFor<Rho, C>
+CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptions& options = {}) {
+  constexpr int D = C::dimension;
+  using Scalar = typename C::Scalar;
+  using Point = Vec<D, Scalar>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  detail::Stopwatch total;
+  CentroidalResult result;
+  const Index n = c.size();
+  const bool newton = options.method == CentroidalMethod::newton;
+  const MeasureParts parts = newton ? MeasureParts::all : MeasureParts::standard;
+
+  auto m = measure(c, density, parts);
+  const Scalar total_mass = m.total_mass();
+  if (!(total_mass > 0)) throw invalid_input("centroidal: the density has no mass over the domain");
+  std::vector<Scalar> targets(options.targets.begin(), options.targets.end());
+  if (targets.empty()) targets.assign(n, total_mass / Scalar(n));
+  if (Index(targets.size()) != n)
+    throw invalid_input("centroidal: " + std::to_string(targets.size()) + " targets for " + std::to_string(n) +
+                        " cells");
+  Scalar volume = 0;
+  for (Index i = 0; i < n; ++i) volume += c.is_hidden(i) ? Scalar(0) : Scalar(c.volume(i));
+  const Scalar scale = std::sqrt(Scalar(n)) * (total_mass / n) * std::pow(volume / n, Scalar(1) / D);
+  const std::span<const Scalar> tspan(targets);
+
+  auto current_sites = [&]() {
+    PointList<D, Scalar> q(n);
+    for (Index i = 0; i < n; ++i) q[i] = c.site(i);
+    return q;
+  };
+  // Builds the diagram at sites q (fixed weights); false if q is not admissible.
+  auto move_to = [&](PointList<D, Scalar> q) {
+    if (!detail::place_sites(c, q)) return false;
+    try {
+      c.set_sites(std::span<const Point>(q));
+      c.update();
+    } catch (const invalid_input&) {  // e.g. two sites collapsed onto each other
+      return false;
+    } catch (const numerical_error&) {
+      return false;
+    }
+    m = measure(c, density, parts);
+    return true;
+  };
+  auto energy = [&]() { return capacity_energy(c, m, tspan); };
+
+  // Gradient step: β = 1/(2 m) is Lloyd's step for a mean cell. Armijo tests F
+  // at fixed weights only, so an unbounded step would let a descent step wreck
+  // the diagram that the next capacity solve then has to repair (F grows
+  // without bound when alternating): β stays within twice Lloyd's step.
+  const Scalar beta_lloyd = Scalar(1) / (2 * total_mass / n);
+  Scalar beta = beta_lloyd;
+  bool lloyd_phase = options.method == CentroidalMethod::schedule;
+  for (;;) {
+    if (options.enforce_capacities) {
+      detail::Stopwatch cap;
+      const auto r = solve_capacities(c, tspan, density, options.capacity);
+      result.capacity_iterations += r.iterations;
+      result.seconds_capacity += cap.lap();
+      m = measure(c, density, parts);
+    }
+    const Vector g = sites_gradient(c, m);
+    const Scalar f = energy();
+    const Scalar gnorm = g.norm() / scale;
+    result.energy_history.push_back(double(f));
+    result.gradient_history.push_back(double(gnorm));
+    if (gnorm <= options.gradient_tolerance) {
+      result.converged = true;
+      result.message = "converged";
+      break;
+    }
+    if (result.iterations >= options.max_iterations) {
+      result.message = "no convergence in " + std::to_string(options.max_iterations) + " steps (normalised gradient " +
+                       std::to_string(double(gnorm)) + ")";
+      break;
+    }
+    if (lloyd_phase && gnorm <= options.lloyd_tolerance) lloyd_phase = false;
+    const PointList<D, Scalar> q0 = current_sites();
+    bool moved = false;
+    if (options.method == CentroidalMethod::lloyd || lloyd_phase) {
+      PointList<D, Scalar> q = q0;
+      for (Index i = 0; i < n; ++i)
+        if (m.mass[i] > 0) q[i] = m.centroid[i];  // q_i <- b_i^ρ
+      moved = move_to(q);
+    } else {
+      // Descent direction: -g, or the (shifted) Newton step (2.25).
+      Vector dir = -g;
+      bool newton_step = false;
+      if (newton) {
+        SparseMatrix<Scalar> h = sites_hessian(c, m);
+        for (Index i = 0; i < n; ++i)
+          if (!(m.mass[i] > 0))
+            for (int k = 0; k < D; ++k) h.coeffRef(i * D + k, i * D + k) += 1;  // zero-mass cells stay
+        h.makeCompressed();
+        Scalar diag = 0;
+        for (Index k = 0; k < h.rows(); ++k) diag = std::max(diag, std::abs(h.coeff(k, k)));
+        SpdSolver<Scalar> solver;
+        SparseMatrix<Scalar> id(h.rows(), h.cols());
+        id.setIdentity();
+        for (Scalar shift = 0; shift <= diag; shift = shift == 0 ? Scalar(1e-8) * diag : shift * 10) {
+          if (!solver.factorize(SparseMatrix<Scalar>(h + shift * id))) continue;
+          const Vector step = solver.solve(-g);
+          if (step.allFinite() && step.dot(g) < 0) {
+            dir = step;
+            newton_step = true;
+            break;
+          }
+        }
+      }
+      const Scalar slope = g.dot(dir);
+      Scalar t = newton_step ? Scalar(1) : beta;
+      for (int halving = 0; halving <= options.max_halvings; ++halving, t /= 2) {
+        PointList<D, Scalar> q = q0;
+        for (Index i = 0; i < n; ++i) q[i] += t * dir.template segment<D>(i * D);
+        if (!move_to(q)) continue;
+        if (energy() <= f + options.armijo * t * slope) {  // Armijo
+          moved = true;
+          break;
+        }
+      }
+      if (moved && !newton_step) beta = std::min(2 * t, 2 * beta_lloyd);  // adaptive step, bounded
+    }
+    if (!moved) {
+      move_to(q0);
+      result.message = "no admissible step decreases F (normalised gradient " + std::to_string(double(gnorm)) + ")";
+      break;
+    }
+    ++result.iterations;
+  }
+  result.seconds_total = total.lap();
+  return result;
+}
+
+/// One Lloyd step at fixed weights: q_i <- b_i^ρ (cells of zero mass stay).
+template <MovableComplex C, class Rho = Uniform>
+  requires DensityFor<Rho, C>
+void lloyd_step(C& c, const Rho& density = {}) {
+  const auto m = measure(c, density, MeasureParts::mass | MeasureParts::moments);
+  PointList<C::dimension, typename C::Scalar> q(c.size());
+  for (Index i = 0; i < c.size(); ++i) q[i] = m.mass[i] > 0 ? m.centroid[i] : c.site(i);
+  if (!detail::place_sites(c, q)) throw numerical_error("lloyd_step: a centroid left the domain");
+  c.set_sites(std::span<const Vec<C::dimension, typename C::Scalar>>(q));
+  c.update();
+}
+
+}  // namespace pdm

@@ -1,0 +1,73 @@
+#pragma once
+// Sparse symmetric positive definite solves for the Newton systems (2.22,
+// 2.25): CHOLMOD's supernodal Cholesky through Eigen's CholmodSupport when
+// pdm::cholmod is linked (PDM_HAVE_CHOLMOD), Eigen's SimplicialLDLT otherwise
+// (or for a Scalar other than double). The symbolic analysis (fill-reducing
+// ordering) is reused while the sparsity pattern does not change.
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <memory>
+#include <type_traits>
+#include <vector>
+
+#ifdef PDM_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
+
+namespace pdm {
+
+template <class Scalar = double>
+class SpdSolver {
+ public:
+  using Matrix = Eigen::SparseMatrix<Scalar>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+  /// Name of the backend, for logs and benchmark notes.
+  static const char* backend() {
+#ifdef PDM_HAVE_CHOLMOD
+    if constexpr (std::is_same_v<Scalar, double>) return "CHOLMOD supernodal LLT";
+#endif
+    return "Eigen SimplicialLDLT";
+  }
+
+  /// Factorizes a (compressed) SPD matrix; false if it is not positive definite.
+  bool factorize(const Matrix& a) {
+    const bool same = has_pattern_ && a.rows() == rows_ &&
+                      std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, outer_.begin(),
+                                 outer_.end()) &&
+                      std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), inner_.begin(), inner_.end());
+    if (!same) {
+      impl_.analyzePattern(a);
+      rows_ = a.rows();
+      outer_.assign(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1);
+      inner_.assign(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros());
+      has_pattern_ = true;
+      ++analyses_;
+    }
+    impl_.factorize(a);
+    ok_ = impl_.info() == Eigen::Success;
+    return ok_;
+  }
+  Vector solve(const Vector& b) const { return impl_.solve(b); }
+  bool ok() const { return ok_; }
+  /// Number of symbolic analyses performed (pattern changes).
+  int analyses() const { return analyses_; }
+
+ private:
+#ifdef PDM_HAVE_CHOLMOD
+  struct Cholmod : Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower> {
+    Cholmod() { this->cholmod().print = 0; }  // failures are reported through info()
+  };
+  using Impl = std::conditional_t<std::is_same_v<Scalar, double>, Cholmod, Eigen::SimplicialLDLT<Matrix, Eigen::Lower>>;
+#else
+  using Impl = Eigen::SimplicialLDLT<Matrix, Eigen::Lower>;
+#endif
+  Impl impl_;
+  bool has_pattern_ = false, ok_ = false;
+  Eigen::Index rows_ = 0;
+  std::vector<typename Matrix::StorageIndex> outer_, inner_;
+  int analyses_ = 0;
+};
+
+}  // namespace pdm

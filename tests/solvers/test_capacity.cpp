@@ -1,0 +1,238 @@
+// solve_capacities (2.22): convergence to 1e-10 checked on the complex itself,
+// quadratic convergence (iteration counts recorded as test properties),
+// 1:100 target ratios, periodic and convex domains, 3D and 4D, hidden-site
+// starts, and rejection of inconsistent targets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pdm/power/power_diagram.hpp"
+#include "pdm/solvers/capacity.hpp"
+#include "support/solvers_fixtures.hpp"
+
+using pdm::Index;
+
+namespace {
+
+template <int D>
+double domain_measure(const pdm::PowerDiagram<D>& pd) {
+  double s = 0;
+  for (Index i = 0; i < pd.size(); ++i) s += pd.volume(i);
+  return s;
+}
+
+template <int D>
+double max_relative_error(const pdm::PowerDiagram<D>& pd, const std::vector<double>& targets) {
+  double e = 0;
+  for (Index i = 0; i < pd.size(); ++i) e = std::max(e, std::abs(pd.volume(i) - targets[i]) / targets[i]);
+  return e;
+}
+
+std::vector<double> ratio_targets(int n, double ratio, double total, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> t(n);
+  for (auto& x : t) x = std::exp(std::log(ratio) * u(rng));  // log-uniform in [1, ratio]
+  t[0] = 1;
+  t[1] = ratio;
+  double s = 0;
+  for (double x : t) s += x;
+  for (auto& x : t) x *= total / s;
+  return t;
+}
+
+/// Quadratic convergence: once the error is below 1e-2 and the full step is
+/// taken, e_{k+1} <= K e_k^2 with a modest K. Steps landing below 1e-10 are
+/// not checked: there the round-off of the cell measures (~1e-12 relative for
+/// the smallest cells) decides e_{k+1}, not the method.
+void expect_quadratic_tail(const pdm::CapacityResult& r) {
+  const auto& e = r.error_history;
+  int checked = 0;
+  for (std::size_t k = 0; k + 1 < e.size(); ++k) {
+    if (e[k] > 1e-2 || e[k + 1] < 1e-10 || r.step_history[k] != 1.0) continue;
+    EXPECT_LT(e[k + 1], 50 * e[k] * e[k]) << "step " << k << ": " << e[k] << " -> " << e[k + 1];
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+std::string history(const pdm::CapacityResult& r) {
+  std::string s;
+  for (double e : r.error_history) s += std::to_string(e) + " ";
+  return s;
+}
+
+}  // namespace
+
+TEST(Capacity, EqualTargets2DFromZeroWeightsQuadratically) {
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(3000, 1));
+  const std::vector<double> targets(pd.size(), 1.0 / pd.size());
+  const auto r = pdm::solve_capacities(pd, std::span<const double>(targets));
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(max_relative_error(pd, targets), 1e-10);  // on the complex itself
+  EXPECT_NEAR(r.max_relative_error, max_relative_error(pd, targets), 1e-15);
+  EXPECT_LE(r.iterations, 8) << history(r);
+  expect_quadratic_tail(r);
+  RecordProperty("newton_iterations", r.iterations);
+  RecordProperty("error_history", history(r));
+  EXPECT_EQ(r.error_history.size(), std::size_t(r.iterations + 1));
+  EXPECT_GT(r.seconds_total, 0);
+}
+
+TEST(Capacity, OneToTenAndOneToHundredTargets) {
+  for (double ratio : {10.0, 100.0}) {
+    pdm::PowerDiagram<2> pd(pdm::Box<2>(pdm::Vec<2>(0, 0), pdm::Vec<2>(2, 1)), [] {
+      auto q = pdm_test::random_sites<2>(1500, 2);
+      for (auto& p : q) p[0] *= 2;
+      return q;
+    }());
+    const auto targets = ratio_targets(1500, ratio, 2.0, 3);
+    const auto r = pdm::solve_capacities(pd, std::span<const double>(targets));
+    EXPECT_TRUE(r.converged);
+    EXPECT_LE(max_relative_error(pd, targets), 1e-10) << "ratio " << ratio;
+    expect_quadratic_tail(r);
+    RecordProperty(ratio == 10 ? "iterations_1_to_10" : "iterations_1_to_100", r.iterations);
+    if (ratio == 10) {
+      EXPECT_LE(r.iterations, 10) << history(r);
+    }
+  }
+}
+
+TEST(Capacity, ThreeDimensionsBoxAndTorus) {
+  {
+    pdm::PowerDiagram<3> pd(pdm::Box<3>(), pdm_test::random_sites<3>(800, 4));
+    const auto targets = ratio_targets(800, 10, 1.0, 5);
+    const auto r = pdm::solve_capacities(pd, std::span<const double>(targets));
+    EXPECT_LE(max_relative_error(pd, targets), 1e-10);
+    expect_quadratic_tail(r);
+    RecordProperty("iterations_3d_box_1_to_10", r.iterations);
+  }
+  {
+    pdm::PowerDiagram<3> pd(pdm::PeriodicBox<3>(), pdm_test::random_sites<3>(500, 6, 0, 1, 0));
+    const std::vector<double> targets(pd.size(), 1.0 / pd.size());
+    const auto r = pdm::solve_capacities(pd, std::span<const double>(targets));
+    EXPECT_LE(max_relative_error(pd, targets), 1e-10);
+    RecordProperty("iterations_3d_torus_equal", r.iterations);
+  }
+}
+
+TEST(Capacity, PeriodicSquareWithOneToHundredTargets) {
+  pdm::PowerDiagram<2> pd(pdm::PeriodicBox<2>(), pdm_test::random_sites<2>(1000, 7, 0, 1, 0));
+  const auto targets = ratio_targets(1000, 100, 1.0, 8);
+  const auto r = pdm::solve_capacities(pd, std::span<const double>(targets));
+  EXPECT_LE(max_relative_error(pd, targets), 1e-10);
+  EXPECT_NEAR(domain_measure(pd), 1.0, 1e-12);
+  RecordProperty("iterations_torus_1_to_100", r.iterations);
+}
+
+TEST(Capacity, ConvexPolygonAndFourDimensions) {
+  std::vector<pdm::HalfSpace<2>> h;
+  for (int k = 0; k < 5; ++k) {
+    const double a = 2 * M_PI * k / 5;
+    h.push_back({pdm::Vec<2>(std::cos(a), std::sin(a)), 1.0});
+  }
+  const pdm::ConvexPolytope<2> pentagon(h);
+  pdm::PointList<2> q;
+  for (const auto& p : pdm_test::random_sites<2>(900, 9, -1, 1))
+    if (pentagon.contains(p) && p.norm() < 0.78) q.push_back(p);
+  pdm::PowerDiagram<2> pd(pentagon, q);
+  const auto targets = ratio_targets(int(q.size()), 10, pentagon.volume(), 10);
+  pdm::solve_capacities(pd, std::span<const double>(targets));
+  EXPECT_LE(max_relative_error(pd, targets), 1e-10);
+
+  pdm::PowerDiagram<4> pd4(pdm::Box<4>(), pdm_test::random_sites<4>(150, 11));
+  const std::vector<double> t4(150, 1.0 / 150);
+  const auto r4 = pdm::solve_capacities(pd4, std::span<const double>(t4));
+  EXPECT_LE(max_relative_error(pd4, t4), 1e-10);
+  RecordProperty("iterations_4d_equal", r4.iterations);
+}
+
+TEST(Capacity, SurvivesAStartWithHiddenSites) {
+  auto w = pdm_test::random_weights(400, 0.0005, 12);
+  for (int k = 0; k < 400; k += 5) w[k] = -0.05;  // far below: hidden
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(400, 13), w);
+  int hidden = 0;
+  for (Index i = 0; i < pd.size(); ++i) hidden += pd.is_hidden(i);
+  ASSERT_GT(hidden, 10);
+  const std::vector<double> targets(400, 1.0 / 400);
+  const auto r = pdm::solve_capacities(pd, std::span<const double>(targets));
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(max_relative_error(pd, targets), 1e-10);
+  for (Index i = 0; i < pd.size(); ++i) EXPECT_FALSE(pd.is_hidden(i));
+}
+
+TEST(Capacity, WarmStartFromCurrentWeights) {
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(1000, 14));
+  auto targets = ratio_targets(1000, 10, 1.0, 15);
+  const auto cold = pdm::solve_capacities(pd, std::span<const double>(targets));
+  // Nudge the targets by 1e-3 relative: the warm start needs fewer steps.
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+  double s = 0;
+  for (auto& t : targets) s += t *= 1 + u(rng);
+  for (auto& t : targets) t /= s;
+  const auto warm = pdm::solve_capacities(pd, std::span<const double>(targets));
+  EXPECT_LE(max_relative_error(pd, targets), 1e-10);
+  EXPECT_LT(warm.iterations, cold.iterations);
+  EXPECT_LE(warm.iterations, 3);
+  // And from zero weights on request.
+  pdm::CapacityOptions opt;
+  opt.start_from_zero = true;
+  const auto again = pdm::solve_capacities(pd, std::span<const double>(targets), pdm::Uniform{}, opt);
+  EXPECT_GT(again.iterations, warm.iterations);
+}
+
+TEST(Capacity, StopsOnTheCallersTolerance) {
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(500, 17));
+  const auto targets = ratio_targets(500, 10, 1.0, 18);
+  pdm::CapacityOptions opt;
+  opt.tolerance = 1e-3;
+  const auto r = pdm::solve_capacities(pd, std::span<const double>(targets), pdm::Uniform{}, opt);
+  EXPECT_LE(r.max_relative_error, 1e-3);
+  EXPECT_LE(max_relative_error(pd, targets), 1e-3);
+  EXPECT_GT(r.error_history[r.error_history.size() - 2], 1e-3);
+}
+
+TEST(Capacity, RejectsInconsistentTargets) {
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(50, 19));
+  auto expect_message = [&](std::vector<double> t, const std::string& needle) {
+    try {
+      pdm::solve_capacities(pd, std::span<const double>(t));
+      ADD_FAILURE() << "accepted targets, expected an error containing " << needle;
+    } catch (const pdm::invalid_input& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  std::vector<double> good(50, 1.0 / 50);
+  auto wrong_sum = good;
+  wrong_sum[0] *= 2;
+  expect_message(wrong_sum, "sum to");
+  auto negative = good;
+  negative[7] = -negative[7];
+  expect_message(negative, "target 7");
+  auto zero = good;
+  zero[3] = 0;
+  expect_message(zero, "target 3");
+  auto nan = good;
+  nan[11] = std::nan("");
+  expect_message(nan, "target 11");
+  expect_message(std::vector<double>(49, 1.0 / 49), "49 targets");
+  // Within tolerance: accepted (and rescaled).
+  auto close = good;
+  close[0] *= 1 + 1e-10;
+  EXPECT_NO_THROW(pdm::solve_capacities(pd, std::span<const double>(close)));
+}
+
+TEST(Capacity, ReportsNonConvergenceClearly) {
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(300, 20));
+  const auto targets = ratio_targets(300, 100, 1.0, 21);
+  pdm::CapacityOptions opt;
+  opt.max_iterations = 1;
+  EXPECT_THROW(pdm::solve_capacities(pd, std::span<const double>(targets), pdm::Uniform{}, opt),
+               pdm::numerical_error);
+  opt.throw_on_failure = false;
+  pdm::PowerDiagram<2> pd2(pdm::Box<2>(), pdm_test::random_sites<2>(300, 20));
+  const auto r = pdm::solve_capacities(pd2, std::span<const double>(targets), pdm::Uniform{}, opt);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("1 Newton"), std::string::npos) << r.message;
+}

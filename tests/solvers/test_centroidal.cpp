@@ -1,0 +1,144 @@
+// Centroidal power diagrams (2.23-2.25, 3.4.3): Lloyd decreases F^ρ at fixed
+// weights (uniform and image densities, 2D and 3D, torus), Armijo gradient
+// descent and Newton converge (Newton in fewer steps), the alternation with
+// the capacity solve (Algorithm 1) ends with q_i = b_i^ρ and exact capacities.
+#include <gtest/gtest.h>
+
+#include "pdm/density/image.hpp"
+#include "pdm/power/power_diagram.hpp"
+#include "pdm/solvers/centroidal.hpp"
+#include "support/solvers_fixtures.hpp"
+
+using pdm::Index;
+using P2 = pdm::Vec<2>;
+
+namespace {
+
+pdm::ImageDensity smooth_image(int size) {
+  std::vector<double> v(std::size_t(size) * size);
+  for (int r = 0; r < size; ++r)
+    for (int c = 0; c < size; ++c) {
+      const double x = (c + 0.5) / size, y = 1 - (r + 0.5) / size;
+      v[std::size_t(r) * size + c] = 0.3 + x * x + std::exp(-30 * ((x - 0.6) * (x - 0.6) + (y - 0.4) * (y - 0.4)));
+    }
+  return pdm::ImageDensity(size, size, std::move(v), P2(0, 0), P2(1, 1));
+}
+
+void expect_non_increasing(const std::vector<double>& f) {
+  for (std::size_t k = 1; k < f.size(); ++k)
+    EXPECT_LE(f[k], f[k - 1] + 1e-14 * std::abs(f[k - 1])) << "step " << k << ": " << f[k - 1] << " -> " << f[k];
+}
+
+template <int D, class Rho>
+void expect_lloyd_monotone(pdm::PowerDiagram<D>& pd, const Rho& rho, int steps) {
+  pdm::CentroidalOptions opt;
+  opt.method = pdm::CentroidalMethod::lloyd;
+  opt.gradient_tolerance = 1e-12;  // never reached: run all steps
+  opt.max_iterations = steps;
+  const auto r = pdm::centroidal(pd, rho, opt);
+  EXPECT_EQ(r.iterations, steps);
+  expect_non_increasing(r.energy_history);
+  EXPECT_LT(r.gradient_history.back(), r.gradient_history.front());
+}
+
+}  // namespace
+
+TEST(Lloyd, DecreasesTheEnergyAtFixedWeights) {
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(300, 1), pdm_test::random_weights(300, 0.001, 2));
+  expect_lloyd_monotone(pd, pdm::Uniform{}, 15);
+  pdm::PowerDiagram<2> pi(pdm::Box<2>(), pdm_test::random_sites<2>(200, 3), pdm_test::random_weights(200, 0.001, 4));
+  expect_lloyd_monotone(pi, smooth_image(64), 15);
+  pdm::PowerDiagram<3> p3(pdm::Box<3>(), pdm_test::random_sites<3>(150, 5), pdm_test::random_weights(150, 0.001, 6));
+  expect_lloyd_monotone(p3, pdm::Uniform{}, 8);
+  pdm::PowerDiagram<2> pt(pdm::PeriodicBox<2>(), pdm_test::random_sites<2>(150, 7, 0, 1, 0),
+                          pdm_test::random_weights(150, 0.001, 8));
+  expect_lloyd_monotone(pt, pdm::Uniform{}, 15);
+  for (Index i = 0; i < pt.size(); ++i) EXPECT_TRUE(pdm::PeriodicBox<2>().contains(pt.site(i)));
+}
+
+TEST(Lloyd, KeepsHiddenAndZeroMassSitesInPlace) {
+  auto w = pdm_test::random_weights(100, 0.0005, 9);
+  for (int k = 0; k < 100; k += 9) w[k] = -0.1;
+  const auto q = pdm_test::random_sites<2>(100, 10);
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), q, w);
+  std::vector<Index> hidden;
+  for (Index i = 0; i < pd.size(); ++i)
+    if (pd.is_hidden(i)) hidden.push_back(i);
+  ASSERT_FALSE(hidden.empty());
+  pdm::lloyd_step(pd);
+  for (Index i : hidden) EXPECT_EQ(pd.site(i), q[i]);
+}
+
+TEST(Centroidal, GradientDescentAndNewtonConverge) {
+  const auto q = pdm_test::random_sites<2>(200, 11);
+  int lloyd_steps = 0, newton_steps = 0;
+  for (auto method : {pdm::CentroidalMethod::lloyd, pdm::CentroidalMethod::gradient_descent,
+                      pdm::CentroidalMethod::newton, pdm::CentroidalMethod::schedule}) {
+    pdm::PowerDiagram<2> pd(pdm::Box<2>(), q);
+    pdm::CentroidalOptions opt;
+    opt.method = method;
+    opt.gradient_tolerance = method == pdm::CentroidalMethod::newton ? 1e-8 : 1e-3;
+    opt.max_iterations = 2000;
+    const auto r = pdm::centroidal(pd, pdm::Uniform{}, opt);
+    EXPECT_TRUE(r.converged) << r.message;
+    EXPECT_LE(r.gradient_history.back(), opt.gradient_tolerance);
+    expect_non_increasing(r.energy_history);
+    const auto m = pdm::measure(pd, pdm::Uniform{});
+    double worst = 0;
+    for (Index i = 0; i < pd.size(); ++i) worst = std::max(worst, (pd.site(i) - m.centroid[i]).norm());
+    EXPECT_LT(worst, 0.05 / std::sqrt(200.0));  // q_i = b_i (2.24), relative to the spacing
+    if (method == pdm::CentroidalMethod::lloyd) lloyd_steps = r.iterations;
+    if (method == pdm::CentroidalMethod::newton) newton_steps = r.iterations;
+    RecordProperty("steps_method_" + std::to_string(int(method)), r.iterations);
+  }
+  // Newton reaches 1e-8 in fewer steps than Lloyd needs for 1e-3.
+  EXPECT_LT(newton_steps, lloyd_steps);
+}
+
+TEST(Centroidal, NewtonWithAnImageDensityAndOnATorus) {
+  {
+    pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(150, 12));
+    pdm::CentroidalOptions opt;
+    opt.method = pdm::CentroidalMethod::newton;
+    opt.gradient_tolerance = 1e-7;
+    opt.max_iterations = 300;
+    const auto r = pdm::centroidal(pd, smooth_image(48), opt);
+    EXPECT_TRUE(r.converged) << r.message;
+    expect_non_increasing(r.energy_history);
+  }
+  {
+    pdm::PowerDiagram<2> pd(pdm::PeriodicBox<2>(), pdm_test::random_sites<2>(120, 13, 0, 1, 0));
+    pdm::CentroidalOptions opt;
+    opt.method = pdm::CentroidalMethod::newton;
+    opt.gradient_tolerance = 1e-8;
+    opt.max_iterations = 300;
+    const auto r = pdm::centroidal(pd, pdm::Uniform{}, opt);
+    EXPECT_TRUE(r.converged) << r.message;
+  }
+}
+
+TEST(Centroidal, AlternatingWithCapacitiesGivesCapacityConstrainedCentroidalDiagrams) {
+  const auto image = smooth_image(64);
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(150, 14));
+  pdm::CentroidalOptions opt;
+  opt.method = pdm::CentroidalMethod::schedule;
+  opt.enforce_capacities = true;
+  opt.gradient_tolerance = 0.01;
+  opt.max_iterations = 500;
+  const auto r = pdm::centroidal(pd, image, opt);
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_GT(r.capacity_iterations, 0);
+  // The capacities were enforced before the last gradient evaluation.
+  const auto m = pdm::measure(pd, image);
+  const double target = image.total_mass() / pd.size();
+  for (Index i = 0; i < pd.size(); ++i) EXPECT_NEAR(m.mass[i], target, 1e-9 * target);
+  const double rms = pdm::sites_gradient(pd, m).norm() / (2 * target * std::sqrt(150.0));
+  EXPECT_LT(rms, 0.01 / std::sqrt(150.0));  // RMS |q_i - b_i^ρ| well below the spacing
+}
+
+TEST(Centroidal, RejectsBadTargets) {
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(20, 15));
+  pdm::CentroidalOptions opt;
+  opt.targets.assign(19, 1.0 / 19);
+  EXPECT_THROW(pdm::centroidal(pd, pdm::Uniform{}, opt), pdm::invalid_input);
+}
