@@ -1,0 +1,91 @@
+// Results are bitwise independent of the number of threads (DESIGN.md): one
+// thread (tbb::global_control, and a one-slot task_arena, which also makes
+// pdm take CGAL's sequential insertion path) against two threads (3D above
+// 1000 sites uses CGAL's parallel insertion).
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+
+#include <cstring>
+#include <optional>
+
+#include "support/power_checks.hpp"
+
+using namespace pdm_test;
+
+namespace {
+
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+/// Everything a PowerDiagram reports, compared bit for bit.
+template <int D>
+void expect_bitwise_equal(const pdm::PowerDiagram<D>& a, const pdm::PowerDiagram<D>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  int mismatches = 0;
+  for (pdm::Index i = 0; i < a.size(); ++i) {
+    for (int k = 0; k < D; ++k) {
+      mismatches += !same_bits(a.centroid(i)[k], b.centroid(i)[k]);
+      mismatches += !same_bits(a.boundary_centroid(i)[k], b.boundary_centroid(i)[k]);
+      mismatches += !same_bits(a.boundary_normal_integral(i)[k], b.boundary_normal_integral(i)[k]);
+    }
+    mismatches += !same_bits(a.volume(i), b.volume(i));
+    mismatches += !same_bits(a.second_moment(i), b.second_moment(i));
+    mismatches += !same_bits(a.boundary_area(i), b.boundary_area(i));
+    mismatches += a.is_hidden(i) != b.is_hidden(i);
+    mismatches += a.neighbour_count(i) != b.neighbour_count(i);
+  }
+  ASSERT_EQ(a.facets().size(), b.facets().size());
+  for (std::size_t k = 0; k < a.facets().size(); ++k) {
+    const auto &f = a.facets()[k], &g = b.facets()[k];
+    mismatches += f.i != g.i || f.j != g.j;
+    mismatches += !same_bits(f.area, g.area) || !same_bits(f.length, g.length);
+    for (int d = 0; d < D; ++d) mismatches += !same_bits(f.centroid[d], g.centroid[d]) || !same_bits(f.shift[d], g.shift[d]);
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+template <int D, class Dom>
+void check_thread_independence(const Dom& domain, int n, double weight_scale, std::uint64_t seed) {
+  ASSERT_GE(tbb::info::default_concurrency(), 2) << "needs two hardware threads to mean anything";
+  std::mt19937_64 rng(seed);
+  const auto q = random_points<D>(n, domain.lower(), domain.upper(), rng);
+  const auto w = random_weights(n, weight_scale, rng);
+  const pdm::PointList<D> qq(q.begin(), q.end());
+  auto build = [&] { return pdm::PowerDiagram<D>(domain, qq, w); };
+  std::optional<pdm::PowerDiagram<D>> two, one, arena_one;
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    two.emplace(build());
+  }
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    one.emplace(build());
+  }
+  tbb::task_arena(1).execute([&] { arena_one.emplace(build()); });
+  expect_bitwise_equal<D>(*two, *one);
+  expect_bitwise_equal<D>(*two, *arena_one);
+  // and a rebuild from the same state (update() after set_weights) is identical too
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    auto again = build();
+    again.set_weights(w);
+    again.update();
+    expect_bitwise_equal<D>(*two, again);
+  }
+  double total = 0;
+  for (pdm::Index i = 0; i < two->size(); ++i) total += two->volume(i);
+  EXPECT_NEAR(total, domain.volume(), 1e-12 * domain.volume());
+}
+
+}  // namespace
+
+TEST(PowerThreads, Box2DBitwiseIdentical) { check_thread_independence<2>(pdm::Box<2>(), 4000, 1e-4, 51); }
+TEST(PowerThreads, Box3DParallelInsertionBitwiseIdentical) {
+  check_thread_independence<3>(pdm::Box<3>(), 1500, 1e-3, 52);
+}
+TEST(PowerThreads, Torus3DBitwiseIdentical) { check_thread_independence<3>(pdm::PeriodicBox<3>(), 1200, 1e-3, 53); }
