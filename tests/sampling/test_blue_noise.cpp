@@ -1,0 +1,88 @@
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "pdm/density/function.hpp"
+#include "pdm/sampling/blue_noise.hpp"
+#include "pdm/sampling/point_set_analysis.hpp"
+
+namespace {
+
+pdm::BlueNoiseResult<2> torus_1024(std::uint64_t seed) {
+  pdm::BlueNoiseOptions o;
+  o.seed = seed;
+  return pdm::blue_noise<2>(pdm::AnyDomain<2>(pdm::PeriodicBox<2>()), pdm::Uniform{}, 1024, o);
+}
+
+}  // namespace
+
+TEST(BlueNoise, PeriodicUniform1024HasBlueNoiseStatistics) {
+  const auto r = torus_1024(3);
+  ASSERT_EQ(r.points.size(), 1024u);
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_LE(r.max_relative_error, 1e-9);
+  // Independent check of the capacities on a fresh diagram of the output.
+  pdm::PowerDiagram<2> pd(pdm::PeriodicBox<2>(), r.points, r.weights);
+  for (pdm::Index i = 0; i < pd.size(); ++i) EXPECT_NEAR(pd.volume(i) * 1024, 1.0, 1e-9) << i;
+  // Spatial statistics (thesis 3.5: δ_X in [0.71, 0.76]; issue: [0.70, 0.85]).
+  const auto nn = pdm::nearest_neighbour_stats(r.points, true);
+  EXPECT_GE(nn.delta_min, 0.70);
+  EXPECT_LE(nn.delta_min, 0.85);
+  // No crystalline patches: valences of the unweighted Voronoi diagram not
+  // dominated by 6, and every regularity score above τ.
+  pdm::PowerDiagram<2> vor(pdm::PeriodicBox<2>(), r.points);
+  std::map<pdm::Index, int> valence;
+  for (pdm::Index i = 0; i < vor.size(); ++i) ++valence[vor.neighbour_count(i)];
+  EXPECT_LT(valence[6], 0.75 * 1024) << "valence-6 cells: " << valence[6];
+  std::vector<double> T(pd.size());
+  for (pdm::Index i = 0; i < pd.size(); ++i) T[i] = pd.second_moment(i);
+  const auto scores = pdm::regularity_scores(pd, std::span<const double>(T));
+  const double m = 1.0 / 1024;
+  pdm::Index below = 0;
+  for (double s : scores) below += s < 0.25e-3 * m * m;
+  EXPECT_EQ(below, 0) << "aliased points left";
+  // Spectrum: no low-frequency energy (blue), white-ish tail.
+  const auto spectrum = pdm::radial_spectrum(pdm::periodogram(r.points, 96));
+  double low = 0, tail = 0;
+  int nlow = 0, ntail = 0;
+  for (std::size_t k = 0; k < spectrum.frequency.size(); ++k) {
+    if (spectrum.frequency[k] <= 12) low += spectrum.power[k], ++nlow;
+    if (spectrum.frequency[k] >= 64) tail += spectrum.power[k], ++ntail;
+  }
+  EXPECT_LT(low / nlow, 0.1);
+  EXPECT_NEAR(tail / ntail, 1.0, 0.2);
+}
+
+TEST(BlueNoise, DeterministicForASeed) {
+  const auto a = torus_1024(11), b = torus_1024(11);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) EXPECT_EQ(a.points[i], b.points[i]) << i;
+}
+
+TEST(BlueNoise, QuadraticRampQuarters) {
+  // ρ ∝ x² on the unit square: the vertical quarters hold (k³ - (k-1)³)/64 of the ink.
+  auto rho = pdm::function_density<2>([](const pdm::Vec<2>& x) { return x[0] * x[0]; });
+  pdm::BlueNoiseOptions o;
+  o.seed = 5;
+  const auto r = pdm::blue_noise<2>(pdm::AnyDomain<2>(pdm::Box<2>()), rho, 1000, o);
+  EXPECT_LE(r.max_relative_error, 1e-9);
+  int count[4] = {0, 0, 0, 0};
+  for (const auto& x : r.points) ++count[std::min(3, int(x[0] * 4))];
+  const double expected[4] = {1.5625, 10.9375, 29.6875, 57.8125};
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(count[k] / 10.0, expected[k], 0.5) << "quarter " << k;
+}
+
+TEST(BlueNoise, ThreeDimensionalTorus) {
+  pdm::BlueNoiseOptions o;
+  o.seed = 2;
+  const auto r = pdm::blue_noise<3>(pdm::AnyDomain<3>(pdm::PeriodicBox<3>()), pdm::Uniform{}, 300, o);
+  EXPECT_LE(r.max_relative_error, 1e-9);
+  pdm::PowerDiagram<3> pd(pdm::PeriodicBox<3>(), r.points, r.weights);
+  for (pdm::Index i = 0; i < pd.size(); ++i) EXPECT_NEAR(pd.volume(i) * 300, 1.0, 1e-9);
+}
+
+TEST(BlueNoise, BadInput) {
+  EXPECT_THROW(pdm::blue_noise<2>(pdm::AnyDomain<2>(pdm::PeriodicBox<2>()), pdm::Uniform{}, 0), pdm::invalid_input);
+  auto zero = pdm::function_density<2>([](const pdm::Vec<2>&) { return 0.0; });
+  EXPECT_THROW(pdm::blue_noise<2>(pdm::AnyDomain<2>(pdm::Box<2>()), zero, 10), pdm::invalid_input);
+}
