@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs pdm's dependencies, then builds and runs every test: the release
-# preset (tests, the pdm tool and the benchmarks are compiled), then the
-# sanitize preset (address + undefined). Exits non-zero on any failure.
+# Installs pdm's dependencies, then builds and runs every test with the release
+# preset (tests, the pdm tool and the benchmarks are compiled); with
+# `--sanitize`, again under the sanitize preset (address + undefined).
+# Exits non-zero on any failure.
 # Usage (fresh Debian 12, as root or with sudo): bash scripts/run-tests.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +15,11 @@ step() { printf '\n== %s (%ds)\n' "$*" $((SECONDS - start)); }
 step "install dependencies"
 bash scripts/install-deps.sh
 
-for preset in release sanitize; do
+# The release preset always; `--sanitize` adds the address+undefined preset
+# (same tests; it doubles the build time, so CI runs it only when asked).
+presets=(release)
+[ "${1:-}" = "--sanitize" ] && presets+=(sanitize)
+for preset in "${presets[@]}"; do
   step "configure $preset"
   cmake --preset "$preset"
   step "build $preset"
