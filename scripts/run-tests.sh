@@ -7,6 +7,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # ccache caches the tests' precompiled-header compiles only with this sloppiness.
+# Paths below the checkout are hashed relative to it, so a clone elsewhere
+# reuses the cache (CI clones afresh into another folder).
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}"
 export CCACHE_SLOPPINESS="${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_file_mtime,include_file_ctime}"
 jobs=$(nproc)
 start=$SECONDS
