@@ -42,7 +42,8 @@ add_library(pdm_warnings INTERFACE)
 # -Wmaybe-uninitialized is off: GCC 12 reports false positives inside
 # Boost.Geometry (rescale_policy 'factor') and Eigen wherever their code is
 # inlined into ours, and the pragma cannot reach every inlining site.
-target_compile_options(pdm_warnings INTERFACE -Wall -Wextra -Wno-maybe-uninitialized $<$<BOOL:${PDM_WERROR}>:-Werror>)
+# -Wrestrict is off for GCC 12 PR105651 ("literal" + std::string&& at -O3).
+target_compile_options(pdm_warnings INTERFACE -Wall -Wextra -Wno-maybe-uninitialized -Wno-restrict $<$<BOOL:${PDM_WERROR}>:-Werror>)
 if(PDM_SANITIZE)
   target_compile_options(pdm_warnings INTERFACE -fsanitize=${PDM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(pdm_warnings INTERFACE -fsanitize=${PDM_SANITIZE})
