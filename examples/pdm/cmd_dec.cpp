@@ -11,6 +11,7 @@
 // and edges no longer follow MESH: faces.txt and edges.txt then give them.
 #include <unsupported/Eigen/SparseExtra>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>

@@ -2,6 +2,7 @@
 // text file or a PLY vertex property, and the validation errors that name the
 // offending element (non-manifold, non-orientable, degenerate input).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -165,7 +166,9 @@ TEST(MeshIO, InvalidMeshesNameTheElement) {
   }, {"face 1", "degenerate"});
   // repeated vertex, out-of-range index, isolated vertex
   expect_invalid([&] { pdm::read_surface_mesh(tmp.write("rep.off", off(square, {{0, 1, 1}}))); }, {"face 0", "repeats"});
-  expect_invalid([&] { pdm::read_surface_mesh(tmp.write("range.off", off(square, {{0, 1, 7}}))); }, {"face 0", "vertex 7"});
+  // (CGAL's OFF reader may itself refuse an index out of range: test the mesh directly)
+  expect_invalid([&] { pdm::SurfaceMesh<> m(pdm::PointList<3>(square.begin(), square.end()), {{0, 1, 7}}); },
+                 {"face 0", "vertex 7"});
   expect_invalid([&] { pdm::read_surface_mesh(tmp.write("iso.off", off(square, {{0, 1, 2}}))); }, {"vertex 3", "isolated"});
   // the error carries the file name
   expect_invalid([&] { pdm::read_surface_mesh(tmp.write("named.off", off(square, {{0, 1, 1}}))); }, {"named.off"});

@@ -1,10 +1,12 @@
 // Capacity round trip (Theorem 6.4.4: ∇_w V = ½Δ): the dual areas of a
-// random valid weighted mesh determine its weights up to a constant.
+// random valid weighted mesh determine its weights up to a constant, found
+// by pdm::solve_capacities (generic over Complex) and by a local Newton.
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCholesky>
 
 #include "pdm/io/mesh_io.hpp"
+#include "pdm/solvers/capacity.hpp"
 #include "pdm/surface/dec.hpp"
 #include "pdm/surface/delaunay.hpp"
 #include "surface_fixtures.hpp"
@@ -66,18 +68,32 @@ void round_trip(const pdm::SurfaceMesh<>& mesh, double frac, unsigned seed, cons
   ASSERT_TRUE(ref.is_valid_dual_metric());
   std::vector<double> target(ref.volumes().begin(), ref.volumes().end());
   for (double v : target) ASSERT_GT(v, 0) << name;
-  WT wt(mesh);  // start from zero weights (the circumcentric dual)
-  const int iterations = newton_capacities(wt, target, 1e-13);
-  ASSERT_GE(iterations, 1) << name << ": Newton did not converge";
-  // weights up to an additive constant
-  double shift = 0;
-  for (Index i = 0; i < wt.size(); ++i) shift += wt.weight(i) - w_true[i];
-  shift /= double(wt.size());
   const double l = min_edge_length(mesh), scale = frac * l * l;
-  double worst = 0;
-  for (Index i = 0; i < wt.size(); ++i) worst = std::max(worst, std::abs(wt.weight(i) - shift - w_true[i]));
-  EXPECT_LT(worst, 1e-6 * scale) << name << " after " << iterations << " Newton steps";
-  ::testing::Test::RecordProperty(std::string(name) + "_newton_steps", iterations);
+  auto error = [&](const WT& wt) {  // weights are determined up to an additive constant
+    double shift = 0, worst = 0;
+    for (Index i = 0; i < wt.size(); ++i) shift += wt.weight(i) - w_true[i];
+    shift /= double(wt.size());
+    for (Index i = 0; i < wt.size(); ++i) worst = std::max(worst, std::abs(wt.weight(i) - shift - w_true[i]));
+    return worst;
+  };
+  // the library's generic solver, on the surface Complex without special code
+  {
+    WT wt(mesh);  // zero weights: the circumcentric dual
+    pdm::CapacityOptions opt;
+    opt.start_from_zero = true;
+    opt.tolerance = 1e-12;
+    const auto result = pdm::solve_capacities(wt, std::span<const double>(target), pdm::Uniform{}, opt);
+    ASSERT_TRUE(result.converged) << name << ": " << result.message;
+    EXPECT_LT(error(wt), 1e-6 * scale) << name << " after " << result.iterations << " Newton steps";
+    ::testing::Test::RecordProperty(std::string(name) + "_solve_capacities_steps", result.iterations);
+  }
+  // an independent damped Newton on ½Δ δw = V̄ - V
+  {
+    WT wt(mesh);
+    const int iterations = newton_capacities(wt, target, 1e-13);
+    ASSERT_GE(iterations, 1) << name << ": Newton did not converge";
+    EXPECT_LT(error(wt), 1e-6 * scale) << name << " after " << iterations << " Newton steps";
+  }
 }
 
 }  // namespace
