@@ -49,6 +49,21 @@ if(PDM_SANITIZE)
   target_link_options(pdm_warnings INTERFACE -fsanitize=${PDM_SANITIZE})
 endif()
 
+# pdm_instances: the templates of include/pdm/instances.hpp compiled once per D
+# (2..5) for pdm's own tests, tools and benchmarks, whose translation units
+# include that header. Not installed: users may copy the pattern.
+if(PDM_BUILD_TESTS OR PDM_BUILD_EXAMPLES OR PDM_BUILD_BENCHMARKS)
+  add_library(pdm_instances STATIC)
+  foreach(dim 2 3 4 5)
+    add_library(pdm_instances_${dim} OBJECT examples/instances/instances.cpp)
+    target_link_libraries(pdm_instances_${dim} PRIVATE pdm pdm_warnings)
+    target_compile_definitions(pdm_instances_${dim} PRIVATE PDM_DIMENSION=${dim})
+    target_sources(pdm_instances PRIVATE $<TARGET_OBJECTS:pdm_instances_${dim}>)
+  endforeach()
+  target_link_libraries(pdm_instances PUBLIC pdm pdm_warnings)
+  add_library(pdm::instances ALIAS pdm_instances)
+endif()
+
 install(TARGETS pdm EXPORT pdmTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT pdmTargets NAMESPACE pdm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)

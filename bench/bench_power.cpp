@@ -32,12 +32,7 @@
 #include <random>
 #include <vector>
 
-// Boost.Geometry (pulled in by the Polygon2 domain) trips GCC's
-// -Wmaybe-uninitialized at -O3 inside Boost; not our code.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "pdm/power/power_diagram.hpp"
-#pragma GCC diagnostic pop
 
 #if __has_include(<voro++.hh>)
 #include <voro++.hh>

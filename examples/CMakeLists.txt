@@ -6,7 +6,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo
 file(GLOB pdm_tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pdm/*.cpp)
 add_executable(pdm_tool ${pdm_tool_sources})
 set_target_properties(pdm_tool PROPERTIES OUTPUT_NAME pdm)
-target_link_libraries(pdm_tool PRIVATE pdm::pdm pdm_warnings CLI11::CLI11 PkgConfig::CAIRO)
+target_link_libraries(pdm_tool PRIVATE pdm::instances pdm_warnings CLI11::CLI11 PkgConfig::CAIRO)
 install(TARGETS pdm_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Small programs a user copies (each one template instantiation).

@@ -5,7 +5,7 @@ include(GoogleTest)
 # Fewer, larger executables keep CGAL's compile time in check; a shared
 # precompiled header carries CGAL, Eigen and TBB.
 add_library(pdm_test_pch OBJECT pch_anchor.cpp)
-target_link_libraries(pdm_test_pch PUBLIC pdm::pdm pdm_warnings GTest::gtest)
+target_link_libraries(pdm_test_pch PUBLIC pdm::instances pdm_warnings GTest::gtest)
 target_precompile_headers(pdm_test_pch PUBLIC pch.hpp)
 
 function(pdm_add_test_folder folder)
@@ -15,7 +15,7 @@ function(pdm_add_test_folder folder)
   endif()
   set(target test_${folder})
   add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE pdm::pdm pdm_warnings GTest::gtest_main ${ARGN})
+  target_link_libraries(${target} PRIVATE pdm::instances pdm_warnings GTest::gtest_main ${ARGN})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_precompile_headers(${target} REUSE_FROM pdm_test_pch)
   target_compile_definitions(${target} PRIVATE PDM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

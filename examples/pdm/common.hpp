@@ -21,6 +21,7 @@
 #include "pdm/core/errors.hpp"
 #include "pdm/core/types.hpp"
 #include "pdm/domain/any_domain.hpp"
+#include "pdm/instances.hpp"  // PowerDiagram<2..5> and the solvers are compiled once
 
 #if __has_include("pdm/domain/polygon2.hpp")
 #include "pdm/domain/polygon2.hpp"

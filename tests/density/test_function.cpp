@@ -161,8 +161,9 @@ TEST(FunctionDensity, LinearDensityIn3DMatchesTheComplexMoments) {
   }
   for (std::size_t k = 0; k < u.facet_mass.size(); ++k) {
     EXPECT_NEAR(m1.facet_mass[k], u.facet_mass[k], 1e-14);
-    if (u.facet_mass[k] > 1e-8)
+    if (u.facet_mass[k] > 1e-8) {
       EXPECT_LT((m1.facet_covariance[k] - u.facet_covariance[k]).cwiseAbs().maxCoeff(), 1e-13) << "facet " << k;
+    }
   }
 }
 

@@ -350,7 +350,7 @@ TEST(ImageLoading, UnreadableFilesNameTheFile) {
     std::ofstream f(bad);
     f << "not an image";
   }
-  for (const std::string path : {bad.string(), std::string("/nonexistent/pdm.png")}) {
+  for (const std::string& path : {bad.string(), std::string("/nonexistent/pdm.png")}) {
     try {
       pdm::load_image_density(path);
       ADD_FAILURE() << path;

@@ -18,22 +18,14 @@
 #include <vector>
 
 #include "pdm/power/power_diagram.hpp"
+#include "support/tool_run.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int status = -1;  ///< exit status; -1 if killed by a signal
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using pdm_test::slurp;
+using pdm_test::ToolRun;
 
 std::string num(double x) {
   char buf[64];
@@ -84,36 +76,7 @@ std::vector<CellRow> parse_cells(const std::string& text, int dim) {
   return rows;
 }
 
-class Cli : public ::testing::Test {
- protected:
-  fs::path dir;
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir = fs::temp_directory_path() / ("pdm_cli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  /// Runs `pdm ARGS` (optionally with stdin from a file) in `dir`.
-  ToolRun run(const std::string& args, const std::string& stdin_path = "") {
-    const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-    std::string cmd = "cd '" + dir.string() + "' && '" PDM_TOOL "' " + args + " > '" + out.string() + "' 2> '" +
-                      err.string() + "'";
-    cmd += " < '" + (stdin_path.empty() ? std::string("/dev/null") : stdin_path) + "'";
-    const int rc = std::system(cmd.c_str());
-    ToolRun r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-};
+using Cli = pdm_test::ToolTest;
 
 template <int D>
 struct Sites {

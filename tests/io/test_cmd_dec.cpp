@@ -15,6 +15,7 @@
 #include "pdm/io/mesh_io.hpp"
 #include "pdm/surface/dec.hpp"
 #include "pdm/surface/delaunay.hpp"
+#include "support/tool_run.hpp"
 
 namespace {
 
@@ -22,35 +23,8 @@ namespace fs = std::filesystem;
 using pdm::Index;
 using V3 = pdm::Vec<3>;
 
-struct Run {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct DecTool : ::testing::Test {
-  fs::path dir;
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("pdm-dec-" + std::to_string(::getpid()) + "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  Run run(const std::string& args) {
-    const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-    const std::string cmd = "cd '" + dir.string() + "' && '" PDM_TOOL "' " + args + " > '" + out.string() + "' 2> '" +
-                            err.string() + "' < /dev/null";
-    const int rc = std::system(cmd.c_str());
-    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-  }
-};
+using pdm_test::slurp;
+using DecTool = pdm_test::ToolTest;
 
 /// A jittered planar grid (valid embedding) and a noisy sphere-like surface.
 pdm::SurfaceMesh<> grid(int n, unsigned seed) {
@@ -116,7 +90,7 @@ TEST_F(DecTool, WritesTheLibraryOperatorsInFileOrder) {
   wf.precision(17);
   for (auto& x : w) wf << (x = u(rng)) << '\n';
   wf.close();
-  const Run r = run("dec grid.off --weights w.txt --out out");
+  const auto r = run("dec grid.off --weights w.txt --out out");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("faces 50"), std::string::npos) << r.out;
   pdm::WeightedTriangulation<> wt(pdm::read_surface_mesh((dir / "grid.off").string()), w);
@@ -132,12 +106,12 @@ TEST_F(DecTool, ReadsWeightsFromAPlyVertexProperty) {
   std::vector<double> w(mesh.num_vertices());
   for (std::size_t i = 0; i < w.size(); ++i) w[i] = 1e-3 * double(i % 5) - 2e-3;
   pdm::write_ply_with_weights((dir / "m.ply").string(), mesh, w);
-  const Run r = run("dec m.ply --out out");
+  const auto r = run("dec m.ply --out out");
   ASSERT_EQ(r.status, 0) << r.err;
   check_outputs(dir / "out", pdm::WeightedTriangulation<>(mesh, w));
   // and as --weights for another mesh file with the same vertices
   pdm::write_surface_mesh((dir / "m.obj").string(), mesh);
-  const Run r2 = run("dec m.obj --weights m.ply --out out2");
+  const auto r2 = run("dec m.obj --weights m.ply --out out2");
   ASSERT_EQ(r2.status, 0) << r2.err;
   check_outputs(dir / "out2", pdm::WeightedTriangulation<>(mesh, w));
 }
@@ -151,7 +125,7 @@ TEST_F(DecTool, DelaunayWritesTheFlippedConnectivity) {
   wf.precision(17);
   for (double x : w) wf << x << '\n';
   wf.close();
-  const Run r = run("dec g.off --weights w.txt --delaunay --out out");
+  const auto r = run("dec g.off --weights w.txt --delaunay --out out");
   ASSERT_EQ(r.status, 0) << r.err;
   pdm::WeightedTriangulation<> wt(mesh, w);
   const auto report = pdm::make_weighted_delaunay(wt);
@@ -177,7 +151,7 @@ TEST_F(DecTool, DelaunayWritesTheFlippedConnectivity) {
 
 TEST_F(DecTool, BadInputExitsOneNamingTheElement) {
   std::ofstream(dir / "fin.off") << "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
-  Run r = run("dec fin.off --out out");
+  auto r = run("dec fin.off --out out");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("edge (0, 1)"), std::string::npos) << r.err;
   const auto mesh = grid(2, 5);

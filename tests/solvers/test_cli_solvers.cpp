@@ -15,40 +15,21 @@
 #include "pdm/operators/operators.hpp"
 #include "pdm/power/power_diagram.hpp"
 #include "support/solvers_fixtures.hpp"
+#include "support/tool_run.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  int status = -1;
-  std::string out, err;
-};
-
-Run run(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("pdm_cli_solvers_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  Run r;
-  r.status = std::system((std::string(PDM_TOOL) + " " + args + " >" + out + " 2>" + err).c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-fs::path write_sites(const std::string& name, const pdm::PointList<2>& q) {
-  const fs::path p = fs::temp_directory_path() / ("pdm_cli_solvers_" + std::to_string(::getpid()) + "_" + name);
-  std::ofstream f(p);
+/// The sites written with 17 digits, so that the tool reads exactly these doubles.
+std::string sites_text(const pdm::PointList<2>& q) {
+  std::ostringstream f;
   f.precision(17);
   for (const auto& x : q) f << x[0] << " " << x[1] << "\n";
-  return p;
+  return f.str();
 }
+
+using CliSolvers = pdm_test::ToolTest;
 
 std::vector<std::vector<double>> rows(const std::string& text) {
   std::vector<std::vector<double>> r;
@@ -66,11 +47,11 @@ std::vector<std::vector<double>> rows(const std::string& text) {
 
 }  // namespace
 
-TEST(CliCapacity, EqualTargetsOutputIsTheSolution) {
+TEST_F(CliSolvers, CapacityEqualTargetsOutputIsTheSolution) {
   ASSERT_TRUE(fs::exists(PDM_TOOL)) << "build the pdm tool first";
   const auto q = pdm_test::random_sites<2>(200, 1, 0, 2);
-  const auto input = write_sites("cap.txt", q);
-  const Run r = run("capacity --dim 2 --domain box:0,2,0,2 --targets equal " + input.string());
+  const auto input = write("cap.txt", sites_text(q));
+  const auto r = run("capacity --dim 2 --domain box:0,2,0,2 --targets equal " + input);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("Newton iterations"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("max relative error"), std::string::npos) << r.err;
@@ -92,30 +73,23 @@ TEST(CliCapacity, EqualTargetsOutputIsTheSolution) {
   }
 }
 
-TEST(CliCapacity, TargetFileErrorsNameTheLine) {
+TEST_F(CliSolvers, CapacityTargetFileErrorsNameTheLine) {
   const auto q = pdm_test::random_sites<2>(3, 2);
-  const auto input = write_sites("cap3.txt", q);
-  const fs::path t = fs::temp_directory_path() / ("pdm_cli_solvers_" + std::to_string(::getpid()) + "_t.txt");
-  {
-    std::ofstream f(t);
-    f << "0.5\n# comment\n-0.25\n0.75\n";
-  }
-  Run r = run("capacity --dim 2 --domain box:0,1,0,1 --targets " + t.string() + " " + input.string());
+  const auto input = write("cap3.txt", sites_text(q));
+  const auto t = write("t.txt", "0.5\n# comment\n-0.25\n0.75\n");
+  auto r = run("capacity --dim 2 --domain box:0,1,0,1 --targets " + t + " " + input);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("line 3"), std::string::npos) << r.err;
-  {
-    std::ofstream f(t);
-    f << "0.5\n0.25\n0.5\n";  // sums to 1.25 on a unit square
-  }
-  r = run("capacity --dim 2 --domain box:0,1,0,1 --targets " + t.string() + " " + input.string());
+  write("t.txt", "0.5\n0.25\n0.5\n");  // sums to 1.25 on a unit square
+  r = run("capacity --dim 2 --domain box:0,1,0,1 --targets " + t + " " + input);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("sum to"), std::string::npos) << r.err;
 }
 
-TEST(CliCpd, LloydWithEqualCapacities) {
+TEST_F(CliSolvers, CpdLloydWithEqualCapacities) {
   const auto q = pdm_test::random_sites<2>(100, 3);
-  const auto input = write_sites("cpd.txt", q);
-  const Run r = run("cpd --dim 2 --domain torus:1 --method schedule --capacity equal --tol 0.05 " + input.string());
+  const auto input = write("cpd.txt", sites_text(q));
+  const auto r = run("cpd --dim 2 --domain torus:1 --method schedule --capacity equal --tol 0.05 " + input);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("steps"), std::string::npos) << r.err;
   const auto out = rows(r.out);
@@ -123,27 +97,25 @@ TEST(CliCpd, LloydWithEqualCapacities) {
   for (const auto& row : out) EXPECT_NEAR(row[3], 0.01, 1e-11);
 }
 
-TEST(CliOperators, WritesMatrixMarketFilesMatchingTheLibrary) {
+TEST_F(CliSolvers, OperatorsWritesMatrixMarketFilesMatchingTheLibrary) {
   const auto q = pdm_test::random_sites<2>(30, 4);
-  const auto input = write_sites("ops.txt", q);
-  const fs::path dir = fs::temp_directory_path() / ("pdm_cli_solvers_" + std::to_string(::getpid()) + "_ops");
-  const Run r = run("operators --dim 2 --domain box:0,1,0,1 " + input.string() + " --out " + dir.string());
+  const auto input = write("ops.txt", sites_text(q));
+  const auto r = run("operators --dim 2 --domain box:0,1,0,1 " + input + " --out ops");
   ASSERT_EQ(r.status, 0) << r.err;
   pdm::PowerDiagram<2> pd(pdm::Box<2>(), q);
   Eigen::SparseMatrix<double> d, g, l;
-  ASSERT_TRUE(Eigen::loadMarket(d, (dir / "D.mtx").string()));
-  ASSERT_TRUE(Eigen::loadMarket(g, (dir / "G.mtx").string()));
-  ASSERT_TRUE(Eigen::loadMarket(l, (dir / "L.mtx").string()));
+  ASSERT_TRUE(Eigen::loadMarket(d, (dir / "ops" / "D.mtx").string()));
+  ASSERT_TRUE(Eigen::loadMarket(g, (dir / "ops" / "G.mtx").string()));
+  ASSERT_TRUE(Eigen::loadMarket(l, (dir / "ops" / "L.mtx").string()));
   EXPECT_EQ(d.rows(), 30);
   EXPECT_EQ(d.cols(), 60);
   EXPECT_LT((Eigen::MatrixXd(d) - Eigen::MatrixXd(pdm::divergence(pd))).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((Eigen::MatrixXd(g) - Eigen::MatrixXd(pdm::gradient(pd))).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((Eigen::MatrixXd(l) - Eigen::MatrixXd(pdm::laplacian(pd))).cwiseAbs().maxCoeff(), 1e-12);
-  std::ifstream v(dir / "volumes.txt");
+  std::ifstream v(dir / "ops" / "volumes.txt");
   double sum = 0, x;
   int count = 0;
   while (v >> x) sum += x, ++count;
   EXPECT_EQ(count, 30);
   EXPECT_NEAR(sum, 1, 1e-13);
-  fs::remove_all(dir);
 }

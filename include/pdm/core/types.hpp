@@ -1,9 +1,10 @@
 #pragma once
 // Basic vocabulary types shared by every part of pdm.
-#include <Eigen/Core>
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>

@@ -59,7 +59,7 @@ class ImageDensity {
         throw invalid_input("ImageDensity: pixel (row " + std::to_string(k / width) + ", column " +
                             std::to_string(k % width) + ") has value " + std::to_string(values_[k]) +
                             "; densities must be finite and non-negative");
-    Box<2>(lower, upper);  // validates the rectangle
+    (void)Box<2>(lower, upper);  // validates the rectangle
     pixel_ = Point((upper[0] - lower[0]) / width, (upper[1] - lower[1]) / height);
   }
 

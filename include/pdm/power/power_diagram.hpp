@@ -99,10 +99,7 @@ class PowerDiagram {
     if (weights_.size() != sites_.size()) weights_.assign(sites_.size(), Scalar(0));
   }
   /// Recomputes the diagram and all measures for the current sites and weights.
-  void update() {
-    build_triangulation();
-    compute_measures();
-  }
+  void update();
 
   /// Visits the signed orthoschemes whose sum is cell i (before non-convex
   /// clipping): visit(const Flag<D, D>&); flag.neighbour >= size() marks a ghost
@@ -476,7 +473,9 @@ class PowerDiagram {
     requires(D != 2)
   {}
 
-  std::pair<std::vector<Point>, std::vector<Index>> convex_cell_polygon(Index i) const {
+  std::pair<std::vector<Point>, std::vector<Index>> convex_cell_polygon(Index i) const
+    requires(D == 2)
+  {
     std::vector<Point> poly;
     std::vector<Index> labels;
     if (i < 0 || i >= size() || hidden_[i]) return {poly, labels};
@@ -489,9 +488,7 @@ class PowerDiagram {
       Index a = -1, b = -1;
       for (Index v : t)
         if (v != i) (a < 0 ? a : b) = v;
-      const Point u = points_[a] - sites_[i], w = points_[b] - sites_[i];
       if (orientation_2(sites_[i], points_[a], points_[b]) < 0) std::swap(a, b);
-      (void)u; (void)w;
       steps.push_back({a, b, weighted_circumcenter<2, 2, Scalar>(t, points_, point_weights_)});
     }
     if (steps.empty()) return {poly, labels};
@@ -505,7 +502,9 @@ class PowerDiagram {
     }
     return {poly, labels};
   }
-  static int orientation_2(const Point& p, const Point& q, const Point& r) {
+  static int orientation_2(const Point& p, const Point& q, const Point& r)
+    requires(D == 2)
+  {
     return CGAL::orientation(CGAL::Epick::Point_2(p[0], p[1]), CGAL::Epick::Point_2(q[0], q[1]),
                              CGAL::Epick::Point_2(r[0], r[1]));
   }
@@ -529,5 +528,11 @@ class PowerDiagram {
   std::vector<Index> neighbour_count_;
   std::vector<FacetType> facets_;
 };
+
+template <int D, class Traits>
+void PowerDiagram<D, Traits>::update() {
+  build_triangulation();
+  compute_measures();
+}
 
 }  // namespace pdm

@@ -21,6 +21,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -76,12 +77,36 @@ bool has_vertex_below(const std::array<Index, N>& c, Index keep_below) {
 }
 }  // namespace detail
 
+/// The regular triangulation of weighted points in R^D, behind a pointer so
+/// that CGAL is instantiated only where the members are (one translation unit
+/// per D with PDM_EXTERN_TEMPLATES; see power/instantiations.hpp).
 template <int D, class Traits = EpickTraits<D>>
-class RegularTriangulation;
+class RegularTriangulation {
+ public:
+  RegularTriangulation();
+  ~RegularTriangulation();
+  RegularTriangulation(RegularTriangulation&&) noexcept;
+  RegularTriangulation& operator=(RegularTriangulation&&) noexcept;
+
+  void clear();
+  /// Inserts points[k] with weight weights[k] and index first + k; `parallel`
+  /// lets the 3D triangulation insert with TBB.
+  void insert(std::span<const Vec<D>> points, std::span<const double> weights, Index first, bool parallel);
+  /// Finite cells with at least one vertex index below keep_below.
+  void extract(TriangulationCells<D>& out, Index total, Index keep_below = detail::keep_all) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+namespace detail {
+template <int D, class Traits>
+class CgalTriangulation;
 
 // ---------------------------------------------------------------- 2D
 template <class Traits>
-class RegularTriangulation<2, Traits> {
+class CgalTriangulation<2, Traits> {
   using K = typename Traits::Kernel;
   using Vb = CGAL::Triangulation_vertex_base_with_info_2<Index, K, CGAL::Regular_triangulation_vertex_base_2<K>>;
   using Fb = CGAL::Regular_triangulation_face_base_2<K>;
@@ -90,8 +115,6 @@ class RegularTriangulation<2, Traits> {
   RT rt_;
 
  public:
-  void clear() { rt_.clear(); }
-  /// Inserts points[k] with weight weights[k] and index first + k.
   void insert(std::span<const Vec<2>> points, std::span<const double> weights, Index first, bool /*parallel*/) {
     std::vector<std::pair<typename RT::Weighted_point, Index>> wp;
     wp.reserve(points.size());
@@ -100,8 +123,7 @@ class RegularTriangulation<2, Traits> {
                       first + Index(k));
     rt_.insert(wp.begin(), wp.end());
   }
-  /// Finite cells with at least one vertex index below keep_below.
-  void extract(TriangulationCells<2>& out, Index total, Index keep_below = detail::keep_all) const {
+  void extract(TriangulationCells<2>& out, Index total, Index keep_below) const {
     out.dimension = rt_.dimension();
     out.present.assign(total, 0);
     out.on_hull.assign(total, 0);
@@ -127,7 +149,7 @@ class RegularTriangulation<2, Traits> {
 
 // ---------------------------------------------------------------- 3D
 template <class Traits>
-class RegularTriangulation<3, Traits> {
+class CgalTriangulation<3, Traits> {
   using K = typename Traits::Kernel;
   using Vb = CGAL::Triangulation_vertex_base_with_info_3<Index, K, CGAL::Regular_triangulation_vertex_base_3<K>>;
   using Cb = CGAL::Regular_triangulation_cell_base_3<K>;
@@ -174,12 +196,7 @@ class RegularTriangulation<3, Traits> {
   }
 
  public:
-  void clear() {
-    seq_.reset();
-    par_.reset();
-    lock_.reset();
-  }
-  /// The first insertion after clear() picks CGAL's parallel insertion (lock
+  /// The first insertion picks CGAL's parallel insertion (lock
   /// grid over the points' bounding box) when `parallel` and there are enough points.
   void insert(std::span<const Vec<3>> points, std::span<const double> weights, Index first, bool parallel) {
     if (!seq_ && !par_) {
@@ -197,7 +214,7 @@ class RegularTriangulation<3, Traits> {
     else
       insert_into(*seq_, points, weights, first);
   }
-  void extract(TriangulationCells<3>& out, Index total, Index keep_below = detail::keep_all) const {
+  void extract(TriangulationCells<3>& out, Index total, Index keep_below) const {
     if (par_)
       extract_from(*par_, out, total, keep_below);
     else if (seq_)
@@ -209,7 +226,7 @@ class RegularTriangulation<3, Traits> {
 
 // ---------------------------------------------------------------- dD (D >= 4)
 template <int D, class Traits>
-class RegularTriangulation {
+class CgalTriangulation {
   static_assert(D >= 4, "2D and 3D have their own specialisations");
   using K = typename Traits::Kernel;
   using RTT = CGAL::Regular_triangulation_traits_adapter<K>;
@@ -219,7 +236,6 @@ class RegularTriangulation {
   RT rt_{D};
 
  public:
-  void clear() { rt_.clear(); }
   void insert(std::span<const Vec<D>> points, std::span<const double> weights, Index first, bool) {
     using WP = typename RT::Weighted_point;
     using P = typename K::Point_d;
@@ -243,7 +259,7 @@ class RegularTriangulation {
       }
     }
   }
-  void extract(TriangulationCells<D>& out, Index total, Index keep_below = detail::keep_all) const {
+  void extract(TriangulationCells<D>& out, Index total, Index keep_below) const {
     out.dimension = rt_.current_dimension();
     out.present.assign(total, 0);
     out.on_hull.assign(total, 0);
@@ -266,5 +282,32 @@ class RegularTriangulation {
     detail::finish_cells(out);
   }
 };
+}  // namespace detail
+
+template <int D, class Traits>
+struct RegularTriangulation<D, Traits>::Impl : detail::CgalTriangulation<D, Traits> {};
+
+template <int D, class Traits>
+RegularTriangulation<D, Traits>::RegularTriangulation() : impl_(std::make_unique<Impl>()) {}
+template <int D, class Traits>
+RegularTriangulation<D, Traits>::~RegularTriangulation() = default;
+template <int D, class Traits>
+RegularTriangulation<D, Traits>::RegularTriangulation(RegularTriangulation&&) noexcept = default;
+template <int D, class Traits>
+RegularTriangulation<D, Traits>& RegularTriangulation<D, Traits>::operator=(RegularTriangulation&&) noexcept = default;
+
+template <int D, class Traits>
+void RegularTriangulation<D, Traits>::clear() {
+  impl_ = std::make_unique<Impl>();
+}
+template <int D, class Traits>
+void RegularTriangulation<D, Traits>::insert(std::span<const Vec<D>> points, std::span<const double> weights,
+                                             Index first, bool parallel) {
+  impl_->insert(points, weights, first, parallel);
+}
+template <int D, class Traits>
+void RegularTriangulation<D, Traits>::extract(TriangulationCells<D>& out, Index total, Index keep_below) const {
+  impl_->extract(out, total, keep_below);
+}
 
 }  // namespace pdm

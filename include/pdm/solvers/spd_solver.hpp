@@ -47,6 +47,8 @@ class SpdSolver {
     }
     impl_.factorize(a);
     ok_ = impl_.info() == Eigen::Success;
+    if constexpr (requires { impl_.vectorD(); })  // LDLT: positive definite iff D > 0
+      ok_ = ok_ && impl_.vectorD().size() > 0 && impl_.vectorD().minCoeff() > 0;
     return ok_;
   }
   Vector solve(const Vector& b) const { return impl_.solve(b); }
