@@ -42,7 +42,14 @@ void compare_with_flags(int n, double weight_scale, std::uint64_t seed) {
   int checked = 0, outside = 0;
   const double scale = 1.0 / n;  // cell volume scale
   for (pdm::Index i = 0; i < n; ++i) {
+    // Cells of hull vertices are unbounded, and those of their neighbours can
+    // be far larger than 1/n (no clipping here): compare the bounded cells of
+    // the interior, where 1/n is the scale of the measures.
     if (!cells.present[i] || cells.on_hull[i]) continue;
+    bool near_hull = false;
+    for (pdm::Index c : incident[i])
+      for (pdm::Index v : cells.cells[c]) near_hull = near_hull || cells.on_hull[v];
+    if (near_hull) continue;
     pdm::CellAccumulator<D> flags, fast;
     flags.reset();
     for (pdm::Index c : incident[i]) pdm::accumulate_flags<D, D, double>(i, cells.cells[c], q, w, flags);
@@ -50,9 +57,15 @@ void compare_with_flags(int n, double weight_scale, std::uint64_t seed) {
     std::shuffle(order.begin(), order.end(), rng);  // the result must not depend on it
     fast.reset();
     assembler.assemble(i, std::span<const pdm::Index>(order), cells.cells, cells.orientation, centers, q, w, fast);
-    EXPECT_NEAR(fast.volume, flags.volume, 1e-11 * scale) << "site " << i;
-    EXPECT_LE((fast.moment - flags.moment).norm(), 1e-11 * scale) << "site " << i;
-    EXPECT_NEAR(fast.second_moment, flags.second_moment, 1e-11 * scale * std::pow(scale, 2.0 / D)) << "site " << i;
+    // Relative to each measure's own size (without clipping, cells near the
+    // square's sides reach far out of it), or to the typical cell for cells
+    // that are nearly hidden.
+    const double v = std::max(std::abs(flags.volume), scale);
+    EXPECT_LE(std::abs(fast.volume - flags.volume), 1e-11 * v) << "site " << i;
+    EXPECT_LE((fast.moment - flags.moment).norm(), 1e-11 * std::max(flags.moment.norm(), v)) << "site " << i;
+    EXPECT_LE(std::abs(fast.second_moment - flags.second_moment),
+              1e-11 * std::max(flags.second_moment, v * std::pow(scale, 2.0 / D)))
+        << "site " << i;
     ASSERT_EQ(fast.facets.size(), flags.facets.size()) << "site " << i;
     const double area_scale = std::pow(scale, double(D - 1) / D);
     for (const auto& f : flags.facets) {
@@ -71,7 +84,7 @@ void compare_with_flags(int n, double weight_scale, std::uint64_t seed) {
     outside += !inside;
     ++checked;
   }
-  EXPECT_GT(checked, n / 2);
+  EXPECT_GT(checked, n / 5);  // in 3D most of 800 cells are near the hull
   if (weight_scale > 1) {
     EXPECT_GT(outside, 0) << "no site outside its cell: the signed case is not exercised";
   }

@@ -288,7 +288,7 @@ TEST(Polygon2, DiagramWithHoleMatchesBruteForceAndAnalyticCell) {
   const V2 moment = rect_moment({{0, 3, 0, 3, 1}, {1, 2, 0.8, 2.2, -1}});
   // Two sites: the bisector x = 2.25 leaves the whole hole inside cell 0.
   {
-    pdm::PointList<2> q = {{1, 2.5}, {3.5, 2.5}};
+    pdm::PointList<2> q = {{2, 2.5}, {2.5, 2.5}};  // above the hole
     pdm::PowerDiagram<2> pd(dom, q);
     EXPECT_NEAR(pd.volume(0), 2.25 * 3 - 1.4, 1e-13);
     EXPECT_NEAR(pd.volume(1), 0.75 * 3, 1e-13);

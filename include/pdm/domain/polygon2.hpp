@@ -370,8 +370,8 @@ class Polygon2 {
       if (nonempty(s) && !bg::is_valid(s, failure)) {
         if (failure == bg::failure_self_intersections)
           throw invalid_input(prefix + name(k) + " self-intersects");
-        if (!(std::abs(a) / 2 > zero_area))
-          throw invalid_input(prefix + name(k) + " has zero area");
+        if (!(std::abs(a) / 2 > zero_area))  // e.g. a bow tie whose two lobes cancel
+          throw invalid_input(prefix + name(k) + (bg::intersects(s) ? " self-intersects" : " has zero area"));
         if (failure == bg::failure_spikes)
           throw invalid_input(prefix + name(k) + " has a spike (an edge doubling back on the previous one)");
         throw invalid_input(prefix + name(k) + " is not a simple ring (" + bg::validity_failure_type_message(failure) + ")");

@@ -263,7 +263,11 @@ class PowerDiagram {
               for (int k = 0; k < D; ++k) dd = std::min({dd, y[k] - (lo[k] - m), (hi[k] + m) - y[k]});
               return dd;
             };
-            if (dist_out(margin) >= 0 && dist_out(added_margin) < 0 ) add_ghost(y, weights_[i], i);
+            // Inserted by an earlier round: within the closed box grown by
+            // added_margin. The first round adds every copy, also those on an
+            // upper face (the sites themselves lie in [lo, hi)).
+            const bool inserted = added_margin > 0 && dist_out(added_margin) >= 0;
+            if (dist_out(margin) >= 0 && !inserted) add_ghost(y, weights_[i], i);
           }
         int k = 0;
         while (k < D && ++z[k] > reach) z[k++] = -reach;
