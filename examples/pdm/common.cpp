@@ -1,5 +1,7 @@
 #include "common.hpp"
 
+#include "pdm/io/text.hpp"
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -65,25 +67,8 @@ CLI::Option* add_domain_option(CLI::App& sub, std::string& spec, const std::stri
 
 namespace {
 
-bool parse_double(std::string_view tok, double& out) {
-  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
-  if (tok.empty()) return false;
-  const auto r = std::from_chars(tok.data(), tok.data() + tok.size(), out);
-  return r.ec == std::errc() && r.ptr == tok.data() + tok.size();
-}
-
-std::vector<std::string_view> split_whitespace(std::string_view line) {
-  std::vector<std::string_view> tokens;
-  std::size_t k = 0;
-  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
-  while (k < line.size()) {
-    while (k < line.size() && space(line[k])) ++k;
-    const std::size_t start = k;
-    while (k < line.size() && !space(line[k])) ++k;
-    if (k > start) tokens.push_back(line.substr(start, k - start));
-  }
-  return tokens;
-}
+using pdm::io::parse_double;
+using pdm::io::split_whitespace;
 
 std::string column_names(int dim, bool weight) {
   std::string s;

@@ -151,8 +151,9 @@ TEST(FunctionDensity, LinearDensityIn3DMatchesTheComplexMoments) {
   const auto m = pdm::measure(pd, density);
   for (Index i = 0; i < pd.size(); ++i)
     EXPECT_NEAR(m.mass[i], pd.volume(i) * (1 + c.dot(pd.centroid(i))), 1e-15) << "cell " << i;
-  // ρ = 1: every measure is the complex's (second moments, facet covariances).
-  const auto one = pdm::function_density<3>([](const pdm::Vec<3>&) { return 1.0; }, 1);
+  // ρ = 1: every measure is the complex's (second moments and facet
+  // covariances are quadratic in x: exact from degree 2 on).
+  const auto one = pdm::function_density<3>([](const pdm::Vec<3>&) { return 1.0; }, 3);
   const auto m1 = pdm::measure(pd, one, pdm::MeasureParts::all);
   const auto u = pdm::measure(pd, pdm::Uniform{}, pdm::MeasureParts::all);
   for (Index i = 0; i < pd.size(); ++i) {

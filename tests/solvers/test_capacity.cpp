@@ -27,6 +27,18 @@ double max_relative_error(const pdm::PowerDiagram<D>& pd, const std::vector<doub
   for (Index i = 0; i < pd.size(); ++i) e = std::max(e, std::abs(pd.volume(i) - targets[i]) / targets[i]);
   return e;
 }
+/// The error the solver reports: against the targets rescaled to sum to the
+/// measure of Ω as measured at the start, Σ V_i of `start` (it differs from
+/// |Ω| and from the final Σ V_i by the round-off of the measures).
+template <int D>
+double reported_error(const pdm::PowerDiagram<D>& pd, const std::vector<double>& targets,
+                      const pdm::PowerDiagram<D>& start) {
+  double volume = 0, target = 0;
+  for (Index i = 0; i < start.size(); ++i) volume += start.volume(i), target += targets[i];
+  std::vector<double> rescaled(targets);
+  for (double& t : rescaled) t *= volume / target;
+  return max_relative_error(pd, rescaled);
+}
 
 std::vector<double> ratio_targets(int n, double ratio, double total, unsigned seed) {
   std::mt19937_64 rng(seed);
@@ -66,11 +78,12 @@ std::string history(const pdm::CapacityResult& r) {
 
 TEST(Capacity, EqualTargets2DFromZeroWeightsQuadratically) {
   pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(3000, 1));
+  const pdm::PowerDiagram<2> start(pdm::Box<2>(), pdm_test::random_sites<2>(3000, 1));
   const std::vector<double> targets(pd.size(), 1.0 / pd.size());
   const auto r = pdm::solve_capacities(pd, std::span<const double>(targets));
   EXPECT_TRUE(r.converged);
   EXPECT_LE(max_relative_error(pd, targets), 1e-10);  // on the complex itself
-  EXPECT_NEAR(r.max_relative_error, max_relative_error(pd, targets), 1e-15);
+  EXPECT_NEAR(r.max_relative_error, reported_error(pd, targets, start), 1e-15);
   EXPECT_LE(r.iterations, 8) << history(r);
   expect_quadratic_tail(r);
   RecordProperty("newton_iterations", r.iterations);

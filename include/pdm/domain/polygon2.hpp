@@ -23,7 +23,6 @@
 #pragma GCC diagnostic pop
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <istream>
@@ -34,6 +33,7 @@
 
 #include "pdm/core/types.hpp"
 #include "pdm/domain/halfspace.hpp"
+#include "pdm/io/text.hpp"
 
 // GCC 12 reports a false -Wmaybe-uninitialized inside Boost.Geometry's rescale
 // policy (boostorg/geometry: get_rescale_policy 'factor') wherever a boolean is
@@ -125,26 +125,15 @@ class Polygon2 {
         continue;
       }
       if (line[first] == '#') continue;
+      const auto fields = io::split_whitespace(line);
+      if (fields.size() != 2)
+        throw io_error("Polygon2 " + source + " line " + std::to_string(number) + ": expected two numbers 'x y', got " +
+                       (fields.size() < 2 ? "one" : "more") + ": '" + line + "'");
       double xy[2];
-      const char* p = line.data() + first;
-      const char* end = line.data() + line.size();
-      int count = 0;
-      for (; count < 3; ++count) {
-        while (p < end && (*p == ' ' || *p == '\t')) ++p;
-        if (p == end) break;
-        if (count == 2)
-          throw io_error("Polygon2 " + source + " line " + std::to_string(number) +
-                         ": expected two numbers 'x y', got more: '" + line + "'");
-        if (*p == '+') ++p;  // from_chars rejects a leading '+'
-        const auto r = std::from_chars(p, end, xy[count]);
-        if (r.ec != std::errc() || (r.ptr < end && *r.ptr != ' ' && *r.ptr != '\t'))
+      for (int k = 0; k < 2; ++k)
+        if (!io::parse_double(fields[k], xy[k]))
           throw io_error("Polygon2 " + source + " line " + std::to_string(number) + ": '" + line +
                          "' is not a pair of numbers 'x y'");
-        p = r.ptr;
-      }
-      if (count < 2)
-        throw io_error("Polygon2 " + source + " line " + std::to_string(number) +
-                       ": expected two numbers 'x y', got one: '" + line + "'");
       if (!std::isfinite(xy[0]) || !std::isfinite(xy[1]))
         throw io_error("Polygon2 " + source + " line " + std::to_string(number) + ": non-finite coordinate in '" +
                        line + "'");

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "pdm/core/errors.hpp"
+#include "pdm/io/text.hpp"
 #include "pdm/surface/surface_mesh.hpp"
 
 namespace pdm {
@@ -90,15 +91,14 @@ inline std::vector<double> read_weights(const std::string& path, Index num_verti
   std::vector<double> w;
   std::string line;
   for (Index lineno = 1; std::getline(in, line); ++lineno) {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream s(line);
+    if (io::is_blank_or_comment(line)) continue;
+    const auto fields = io::split_whitespace(line);
     double x;
-    std::string rest;
-    if (!(s >> x) || (s >> rest))
+    if (fields.size() != 1 || !io::parse_double(fields[0], x))
       throw invalid_input("'" + path + "' line " + std::to_string(lineno) + ": expected one number, got '" + line + "'");
     if (!std::isfinite(x))
-      throw invalid_input("'" + path + "' line " + std::to_string(lineno) + ": weight is not finite");
+      throw invalid_input("'" + path + "' line " + std::to_string(lineno) + ": weight '" + std::string(fields[0]) +
+                          "' is not finite");
     w.push_back(x);
   }
   if (Index(w.size()) != num_vertices)

@@ -59,7 +59,7 @@ struct CapacityResult {
   int diagram_updates = 0;         ///< complex updates, line-search trials included
   int continuation_stages = 0;     ///< stages on ρ + ερ̄ (0: plain Newton on ρ)
   int symbolic_analyses = 0;       ///< sparsity-pattern analyses by the linear solver
-  double max_relative_error = 0;   ///< max_i |V_i^ρ - V̄_i| / V̄_i at the end
+  double max_relative_error = 0;   ///< max_i |V_i^ρ - V̄_i| / V̄_i at the end, V̄ rescaled to sum to |Ω|^ρ as measured at the start
   std::vector<double> error_history;     ///< max relative error before each step, and at the end
   std::vector<double> residual_history;  ///< ‖V̄ - V^ρ‖₂, same points
   std::vector<double> step_history;      ///< accepted damping factor t of each step
