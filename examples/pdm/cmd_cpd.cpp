@@ -2,7 +2,6 @@
 // (Algorithm 1, lines 3-18).
 #include <iostream>
 #include <memory>
-#include <optional>
 
 #include "common.hpp"
 #include "density_option.hpp"
@@ -51,21 +50,8 @@ void optimise_and_write(const CpdArgs& a, const SiteTable& table, const pdm::Any
 
 template <int D>
 void run(const CpdArgs& a, const SiteTable& table) {
-  if (!is_image(a.density)) {
-    optimise_and_write<D>(a, table, domain_for<D>(a.domain, std::nullopt), pdm::Uniform{});
-    return;
-  }
-  if constexpr (D == 2) {
-    std::optional<pdm::ImageDensity> image = load_density_image(a.density);
-    const auto domain = domain_for<2>(a.domain, image);
-    if (a.density.fit) {
-      const auto box = std::visit([](const auto& d) { return std::pair(pdm::Vec<2>(d.lower()), pdm::Vec<2>(d.upper())); }, domain);
-      image = image->placed(box.first, box.second);
-    }
-    optimise_and_write<2>(a, table, domain, *image);
-  } else {
-    throw user_error("--density IMAGE needs --dim 2");
-  }
+  with_domain_and_density<D>(a.density, a.domain,
+                             [&](const auto& domain, const auto& rho) { optimise_and_write<D>(a, table, domain, rho); });
 }
 
 void setup(CLI::App& app) {

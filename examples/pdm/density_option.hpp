@@ -8,6 +8,7 @@
 
 #include "common.hpp"
 #include "pdm/density/image_io.hpp"
+#include "pdm/io/text.hpp"
 
 namespace pdm_tool {
 
@@ -44,6 +45,28 @@ pdm::AnyDomain<D> domain_for(const std::string& spec, const std::optional<pdm::I
   throw user_error("--domain is required (it defaults to the image rectangle only with an image --density)");
 }
 
+/// Calls f(domain, density) for the --density choice: pdm::Uniform in any D, or
+/// in 2D an ImageDensity (on --domain, by default the image rectangle; with
+/// --fit-image stretched onto the domain's bounding box).
+template <int D, class F>
+void with_domain_and_density(const DensityArgs& d, const std::string& domain_spec, F&& f) {
+  if (!is_image(d)) {
+    f(domain_for<D>(domain_spec, std::nullopt), pdm::Uniform{});
+    return;
+  }
+  if constexpr (D == 2) {
+    std::optional<pdm::ImageDensity> image = load_density_image(d);
+    const auto domain = domain_for<2>(domain_spec, image);
+    if (d.fit) {
+      const auto box = std::visit([](const auto& b) { return std::pair(pdm::Vec<2>(b.lower()), pdm::Vec<2>(b.upper())); }, domain);
+      image = image->placed(box.first, box.second);
+    }
+    f(domain, *image);
+  } else {
+    throw user_error("--density IMAGE needs --dim 2");
+  }
+}
+
 /// Positive numbers, one per line (blank lines and # comments skipped).
 inline std::vector<double> read_targets(const std::string& path, std::size_t n) {
   std::ifstream in(path);
@@ -53,16 +76,10 @@ inline std::vector<double> read_targets(const std::string& path, std::size_t n) 
   long number = 0;
   while (std::getline(in, line)) {
     ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::size_t used = 0;
+    if (pdm::io::is_blank_or_comment(line)) continue;
+    const auto fields = pdm::io::split_whitespace(line);
     double x = 0;
-    try {
-      x = std::stod(line.substr(first), &used);
-    } catch (const std::exception&) {
-      throw user_error(path + " line " + std::to_string(number) + ": '" + line + "' is not a number");
-    }
-    if (line.find_first_not_of(" \t\r", first + used) != std::string::npos)
+    if (fields.size() != 1 || !pdm::io::parse_double(fields[0], x))
       throw user_error(path + " line " + std::to_string(number) + ": expected one number, got '" + line + "'");
     if (!std::isfinite(x) || !(x > 0))
       throw user_error(path + " line " + std::to_string(number) + ": target " + line + " is not positive");
