@@ -15,6 +15,7 @@
 
 #include "pdm/density/image.hpp"
 #include "pdm/power/power_diagram.hpp"
+#include "pdm/instances.hpp"  // the diagrams and solvers are compiled once, in pdm_instances
 #include "pdm/solvers/capacity.hpp"
 
 namespace {

@@ -32,6 +32,7 @@
 #include <random>
 #include <vector>
 
+#include "pdm/instances.hpp"  // PowerDiagram<2, 3> is compiled once, in pdm_instances
 #include "pdm/power/power_diagram.hpp"
 
 #if __has_include(<voro++.hh>)
