@@ -43,8 +43,6 @@ add_library(pdm_warnings INTERFACE)
 # Boost.Geometry (rescale_policy 'factor') and Eigen wherever their code is
 # inlined into ours, and the pragma cannot reach every inlining site.
 # -Wrestrict is off for GCC 12 PR105651 ("literal" + std::string&& at -O3).
-# Boost 1.74 headers pulled in by CGAL print deprecation notes on every compile.
-target_compile_definitions(pdm_warnings INTERFACE BOOST_ALLOW_DEPRECATED_HEADERS)
 target_compile_options(pdm_warnings INTERFACE -Wall -Wextra -Wno-maybe-uninitialized -Wno-restrict $<$<BOOL:${PDM_WERROR}>:-Werror>)
 if(PDM_SANITIZE)
   target_compile_options(pdm_warnings INTERFACE -fsanitize=${PDM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
