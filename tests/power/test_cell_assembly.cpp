@@ -56,7 +56,7 @@ void compare_with_flags(int n, double weight_scale, std::uint64_t seed) {
     auto order = incident[i];
     std::shuffle(order.begin(), order.end(), rng);  // the result must not depend on it
     fast.reset();
-    assembler.assemble(i, std::span<const pdm::Index>(order), cells.cells, cells.orientation, centers, q, w, fast);
+    assembler.assemble(i, std::span<const pdm::Index>(order), cells, centers, q, w, fast);
     // Relative to each measure's own size (without clipping, cells near the
     // square's sides reach far out of it), or to the typical cell for cells
     // that are nearly hidden.

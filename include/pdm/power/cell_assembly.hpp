@@ -11,11 +11,12 @@
 //   3D, face f = ijk:     tetrahedra (q_i, p_ij, c_τ, c_σ) and (q_i, p_ik, c_σ, c_τ),
 //                         p_ij the foot of the bisector of ij on the edge (5.2);
 //                         dual facet pieces (p_ij, c_τ, c_σ) and (p_ik, c_σ, c_τ).
-// σ is the simplex whose fourth vertex l has orient(i, j, [k,] l) > 0, so every
-// piece is positively oriented for a regular triangulation; the signed sums are
-// exact for any orientation (hidden-weight cells, sites outside their cell).
-// The summation order is fixed by sorting the faces by vertex index, so the
-// result is independent of the order in which the simplices are given.
+// σ is the simplex whose remaining vertex l has orient(i, j, [k,] l) > 0, τ its
+// neighbour across f (the triangulation's adjacency: no search, no sort), so
+// every piece is positively oriented for a regular triangulation; the signed
+// sums are exact for any orientation (hidden-weight cells, sites outside their
+// cell). The summation follows the order of the simplices given, which the
+// caller makes canonical (TriangulationCells sorts them).
 #include <algorithm>
 #include <array>
 #include <span>
@@ -39,113 +40,94 @@ int permutation_sign(const std::array<int, N>& p) {
 }
 }  // namespace detail
 
-/// Per-thread scratch for assemble_cell (reused across cells, no allocation
-/// once warmed up).
+/// Per-thread scratch for CellAssembler::assemble (reused across cells, no
+/// allocation once warmed up).
 template <int D, class Scalar = double>
 class CellAssembler {
   static_assert(D == 2 || D == 3, "CellAssembler is the 2D/3D fast path; other D use the flags");
   using V = Vec<D, Scalar>;
-
-  struct Face {      // (D-1)-face {i, j[, k]} of one simplex around i
-    Index j, k;      // other vertices, j < k (k = -1 in 2D)
-    int sign;        // orient(i, j, [k,] l), l the simplex's remaining vertex
-    Index cell;      // simplex id (circumcenter index)
-    bool operator<(const Face& o) const {
-      if (j != o.j) return j < o.j;
-      if (k != o.k) return k < o.k;
-      return sign < o.sign;
-    }
-  };
-  std::vector<Face> faces_;
-  std::vector<Index> neighbours_;
-  std::vector<V, Eigen::aligned_allocator<V>> foot_, dir_;  // p_ij and (q_j - q_i)/l_ij per neighbour
+  std::vector<std::array<int, D + 1>> slot_;  // 3D: facet slot of each vertex of each incident simplex
+  std::vector<V, Eigen::aligned_allocator<V>> foot_, dir_;  // 3D: p_ij and (q_j - q_i)/l_ij per slot
 
  public:
   /// Adds to `acc` (reset by the caller) the cell of point i. `incident`: ids of
-  /// the simplices containing i; `cells[c]`: vertex indices ascending;
-  /// `orientation[c]`: sign of the orientation of cells[c] in that order;
-  /// `circumcenters[c]`: weighted circumcenter of cells[c].
-  template <class Cells, class Orientation, class Centers, class Points, class Weights>
-  void assemble(Index i, std::span<const Index> incident, const Cells& cells, const Orientation& orientation,
-                const Centers& circumcenters, const Points& points, const Weights& weights,
-                CellAccumulator<D, Scalar>& acc) {
-    collect_faces(i, incident, cells, orientation);
-    std::sort(faces_.begin(), faces_.end());
-    if (faces_.size() % 2) fail(i);
+  /// the simplices containing i; `tc`: the triangulation's cells (vertex
+  /// indices ascending), their orientations and adjacency;
+  /// `circumcenters[c]`: weighted circumcenter of tc.cells[c].
+  template <class Cells, class Centers, class Points, class Weights>
+  void assemble(Index i, std::span<const Index> incident, const Cells& tc, const Centers& circumcenters,
+                const Points& points, const Weights& weights, CellAccumulator<D, Scalar>& acc) {
     const V qi = points[i];
     if constexpr (D == 2) {
-      acc.facets.reserve(faces_.size() / 2);
-      for (std::size_t f = 0; f < faces_.size(); f += 2) {
-        const Face& t = faces_[f];      // τ: sign -1
-        const Face& s = faces_[f + 1];  // σ: sign +1
-        if (t.j != s.j || t.sign != -1 || s.sign != 1) fail(i);
-        const V ct = circumcenters[t.cell], cs = circumcenters[s.cell];
+      for (Index c : incident) {
+        const auto& s = tc.cells[std::size_t(c)];
+        const int r = position_of(i, s, c);
+        const int pa = r == 0 ? 1 : 0, pb = r == 2 ? 1 : 2;
+        // edge (i, s[pa]) has l = s[pb] on the side sab, edge (i, s[pb]) the other
+        const int sab = tc.orientation[std::size_t(c)] * detail::permutation_sign<3>({r, pa, pb});
+        const int pj = sab > 0 ? pa : pb, pl = sab > 0 ? pb : pa;  // this simplex is σ of edge (i, s[pj])
+        const Index tau = tc.adjacent[std::size_t(c)][pl];
+        if (tau < 0) fail(i);
+        const V ct = circumcenters[std::size_t(tau)], cs = circumcenters[std::size_t(c)];
         add_simplex(qi, ct, cs, acc);
-        const V qj = points[t.j];
+        const V qj = points[s[pj]];
         const V e = (qj - qi) / (qj - qi).norm();
         const V d = cs - ct;
         const Scalar a = e[0] * d[1] - e[1] * d[0];  // A_ij = det(e_ij, c_σ - c_τ)
-        acc.facets.push_back({t.j, a, V(a * (cs + ct) / Scalar(2))});
+        acc.facets.push_back({s[pj], a, V(a * (cs + ct) / Scalar(2))});
       }
     } else {
-      // neighbours j of i, ascending, with their bisector feet and directions
-      neighbours_.clear();
-      for (const Face& f : faces_) neighbours_.push_back(f.j), neighbours_.push_back(f.k);
-      std::sort(neighbours_.begin(), neighbours_.end());
-      neighbours_.erase(std::unique(neighbours_.begin(), neighbours_.end()), neighbours_.end());
-      foot_.resize(neighbours_.size());
-      dir_.resize(neighbours_.size());
-      acc.facets.resize(neighbours_.size());
-      for (std::size_t m = 0; m < neighbours_.size(); ++m) {
-        const Index j = neighbours_[m];
-        // canonical foot (computed from the smaller index, identical for ij and ji)
-        const Index a = std::min(i, j), b = std::max(i, j);
-        const V qa = points[a], d = V(points[b]) - qa;
-        const Scalar t = Scalar(0.5) + (Scalar(weights[a]) - Scalar(weights[b])) / (Scalar(2) * d.squaredNorm());
-        foot_[m] = qa + t * d;
-        const V u = V(points[j]) - qi;
-        dir_[m] = u / u.norm();
-        acc.facets[m] = {j, Scalar(0), V::Zero()};
+      // one facet slot per neighbour j, in order of first appearance
+      slot_.resize(incident.size());
+      for (std::size_t t = 0; t < incident.size(); ++t) {
+        const auto& s = tc.cells[std::size_t(incident[t])];
+        for (int p = 0; p <= D; ++p) {
+          const Index j = s[p];
+          if (j == i) continue;
+          std::size_t m = 0;
+          while (m < acc.facets.size() && acc.facets[m].j != j) ++m;
+          if (m == acc.facets.size()) {
+            acc.facets.push_back({j, Scalar(0), V::Zero()});
+            // canonical foot (computed from the smaller index, identical for ij and ji)
+            const Index a = std::min(i, j), b = std::max(i, j);
+            const V qa = points[a], d = V(points[b]) - qa;
+            const Scalar h = Scalar(0.5) + (Scalar(weights[a]) - Scalar(weights[b])) / (Scalar(2) * d.squaredNorm());
+            const V u = V(points[j]) - qi;
+            if (foot_.size() <= m) foot_.resize(m + 1), dir_.resize(m + 1);
+            foot_[m] = qa + h * d;
+            dir_[m] = u / u.norm();
+          }
+          slot_[t][p] = int(m);
+        }
       }
-      auto slot = [&](Index j) {
-        return std::size_t(std::lower_bound(neighbours_.begin(), neighbours_.end(), j) - neighbours_.begin());
-      };
-      for (std::size_t f = 0; f < faces_.size(); f += 2) {
-        const Face& t = faces_[f];
-        const Face& s = faces_[f + 1];
-        if (t.j != s.j || t.k != s.k || t.sign != -1 || s.sign != 1) fail(i);
-        const V ct = circumcenters[t.cell], cs = circumcenters[s.cell];
-        const std::size_t mj = slot(t.j), mk = slot(t.k);
-        add_piece(qi, foot_[mj], dir_[mj], ct, cs, acc.facets[mj], acc);  // facet ij: (p_ij, c_τ, c_σ)
-        add_piece(qi, foot_[mk], dir_[mk], cs, ct, acc.facets[mk], acc);  // facet ik: (p_ik, c_σ, c_τ)
+      for (std::size_t t = 0; t < incident.size(); ++t) {
+        const Index c = incident[t];
+        const auto& s = tc.cells[std::size_t(c)];
+        const int r = position_of(i, s, c);
+        std::array<int, D> others;  // positions of the other vertices, ascending
+        for (int p = 0, m = 0; p <= D; ++p)
+          if (p != r) others[m++] = p;
+        const int o = tc.orientation[std::size_t(c)];
+        for (int drop = 0; drop < 3; ++drop) {  // face (i, j, k), l = the dropped vertex
+          const int pj = others[drop == 0 ? 1 : 0], pk = others[drop == 2 ? 1 : 2], pl = others[drop];
+          if (o * detail::permutation_sign<4>({r, pj, pk, pl}) < 0) continue;  // τ: done from σ
+          const Index tau = tc.adjacent[std::size_t(c)][pl];
+          if (tau < 0) fail(i);
+          const V ct = circumcenters[std::size_t(tau)], cs = circumcenters[std::size_t(c)];
+          const int mj = slot_[t][pj], mk = slot_[t][pk];
+          add_piece(qi, foot_[mj], dir_[mj], ct, cs, acc.facets[mj], acc);  // facet ij: (p_ij, c_τ, c_σ)
+          add_piece(qi, foot_[mk], dir_[mk], cs, ct, acc.facets[mk], acc);  // facet ik: (p_ik, c_σ, c_τ)
+        }
       }
     }
   }
 
  private:
-  template <class Cells, class Orientation>
-  void collect_faces(Index i, std::span<const Index> incident, const Cells& cells, const Orientation& orientation) {
-    faces_.clear();
-    for (Index c : incident) {
-      const auto& s = cells[c];
-      int r = 0;
-      while (s[r] != i) ++r;
-      std::array<int, D> others;  // positions of the other vertices, ascending
-      for (int p = 0, m = 0; p <= D; ++p)
-        if (p != r) others[m++] = p;
-      const int o = orientation[c];
-      if constexpr (D == 2) {
-        // edges (i, a) with l = b and (i, b) with l = a
-        const int sab = o * detail::permutation_sign<3>({r, others[0], others[1]});
-        faces_.push_back({s[others[0]], -1, sab, c});
-        faces_.push_back({s[others[1]], -1, -sab, c});
-      } else {
-        for (int drop = 0; drop < 3; ++drop) {  // face (i, j, k), l = the dropped vertex
-          const int pj = others[drop == 0 ? 1 : 0], pk = others[drop == 2 ? 1 : 2], pl = others[drop];
-          faces_.push_back({s[pj], s[pk], o * detail::permutation_sign<4>({r, pj, pk, pl}), c});
-        }
-      }
-    }
+  template <class S>
+  static int position_of(Index i, const S& s, Index c) {
+    for (int p = 0; p <= D; ++p)
+      if (s[p] == i) return p;
+    throw numerical_error("CellAssembler: simplex " + std::to_string(c) + " does not contain site " + std::to_string(i));
   }
 
   // 2D: triangle (q_i, c_τ, c_σ).

@@ -14,8 +14,12 @@
 //  3. the measures, by the flag decomposition of core/flag_measures.hpp, one
 //     independent task per site (TBB), in a canonical order, so results are
 //     bitwise independent of the number of threads.
+// Internally the sites are numbered in Morton (Z-curve) order, so that the
+// cells around nearby sites are nearby in memory; every public index is the
+// caller's.
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -95,6 +99,7 @@ class PowerDiagram {
   }
   void set_sites(std::span<const Point> q) {
     validate_sites(q);
+    sort_spatially(q);
     sites_.assign(q.begin(), q.end());
     if (weights_.size() != sites_.size()) weights_.assign(sites_.size(), Scalar(0));
   }
@@ -108,13 +113,23 @@ class PowerDiagram {
   template <class Visit>
   void for_each_cell_simplex(Index i, Visit&& visit) const {
     if (hidden_[i]) return;
-    for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k)
-      visit_flags<D, D, Scalar>(i, cells_.cells[incidence_[k]], points_, point_weights_, visit);
+    const Index k = rank_[i], n = size();
+    auto visit_public = [&](const Flag<D, D, Scalar>& flag) {
+      if (flag.neighbour >= n) return visit(flag);
+      Flag<D, D, Scalar> f = flag;
+      f.neighbour = order_[flag.neighbour];
+      visit(std::as_const(f));
+    };
+    for (Index c = incidence_begin_[k]; c < incidence_begin_[k + 1]; ++c)
+      visit_flags<D, D, Scalar>(k, cells_.cells[incidence_[c]], points_, point_weights_, visit_public);
   }
   /// For a ghost index g >= size(): the real site it copies (periodic) or -1 (mirror).
-  Index ghost_origin(Index g) const { return origin_[g]; }
+  Index ghost_origin(Index g) const {
+    const Index o = origin_[g];
+    return o < 0 ? o : order_[o];
+  }
   /// Position of any point of the extended triangulation (site or ghost).
-  const Point& extended_point(Index g) const { return points_[g]; }
+  const Point& extended_point(Index g) const { return g < size() ? sites_[g] : points_[g]; }
 
   /// 2D only: the cell of site i as a counter-clockwise polygon before any
   /// non-convex clipping; `labels[k]` is the site (or ghost, >= size()) across
@@ -133,16 +148,42 @@ class PowerDiagram {
       if (!is_finite(q[i])) throw invalid_input("PowerDiagram: site " + std::to_string(i) + " has a non-finite coordinate");
       std::visit([&](const auto& d) { check_inside(d, q[i], i); }, domain_);
     }
-    std::vector<std::size_t> order(q.size());
-    for (std::size_t i = 0; i < q.size(); ++i) order[i] = i;
-    auto less = [&](std::size_t a, std::size_t b) {
-      return std::lexicographical_compare(q[a].data(), q[a].data() + D, q[b].data(), q[b].data() + D);
-    };
-    std::sort(order.begin(), order.end(), less);
-    for (std::size_t k = 1; k < order.size(); ++k)
-      if (q[order[k]] == q[order[k - 1]])
-        throw invalid_input("PowerDiagram: sites " + std::to_string(std::min(order[k], order[k - 1])) + " and " +
-                            std::to_string(std::max(order[k], order[k - 1])) + " coincide at " + to_string(q[order[k]]));
+  }
+  /// order_: the sites in Morton order of their coordinates in the bounding
+  /// box (ties by index), which also brings coinciding sites together.
+  void sort_spatially(std::span<const Point> q) {
+    const Index n = Index(q.size());
+    Point lo = q[0], hi = q[0];
+    for (const auto& p : q) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    constexpr int bits = std::min(32, 64 / D);
+    const Scalar cells = Scalar((std::uint64_t(1) << bits) - 1);
+    std::vector<std::pair<std::uint64_t, Index>> key(q.size());
+    tbb::parallel_for(Index(0), n, [&](Index i) {
+      std::array<std::uint64_t, D> x;
+      for (int k = 0; k < D; ++k)
+        x[k] = hi[k] > lo[k] ? std::uint64_t((q[i][k] - lo[k]) / (hi[k] - lo[k]) * cells) : 0;
+      std::uint64_t code = 0;
+      for (int b = bits - 1; b >= 0; --b)
+        for (int k = 0; k < D; ++k) code = code << 1 | (x[k] >> b & 1);
+      key[i] = {code, i};
+    });
+    tbb::parallel_sort(key.begin(), key.end());
+    for (std::size_t a = 0; a < key.size();) {  // coinciding sites share a key
+      std::size_t b = a + 1;
+      while (b < key.size() && key[b].first == key[a].first) ++b;
+      for (std::size_t u = a; u < b; ++u)
+        for (std::size_t v = u + 1; v < b; ++v)
+          if (q[key[u].second] == q[key[v].second])
+            throw invalid_input("PowerDiagram: sites " + std::to_string(key[u].second) + " and " +
+                                std::to_string(key[v].second) + " coincide at " + to_string(q[key[u].second]));
+      a = b;
+    }
+    order_.resize(q.size());
+    rank_.resize(q.size());
+    for (Index k = 0; k < n; ++k) {
+      order_[k] = key[k].second;
+      rank_[key[k].second] = k;
+    }
   }
   template <class Dom>
   static void check_inside(const Dom& d, const Point& x, std::size_t i) {
@@ -170,13 +211,17 @@ class PowerDiagram {
 
   void build_triangulation() {
     const Index n = size();
-    points_.assign(sites_.begin(), sites_.end());
-    point_weights_ = weights_;
+    points_.resize(n);
+    point_weights_.resize(n);
     origin_.resize(n);
-    for (Index i = 0; i < n; ++i) origin_[i] = i;
+    for (Index k = 0; k < n; ++k) {
+      points_[k] = sites_[order_[k]];
+      point_weights_[k] = weights_[order_[k]];
+      origin_[k] = k;
+    }
     rt_.clear();
     rt_.insert(std::span<const Point>(points_), std::span<const Scalar>(point_weights_), 0, parallel());
-    rt_.extract(cells_, n);
+    rt_.extract(cells_, n, detail::keep_all, /*adjacency=*/false);  // enough to place the ghosts
     std::visit([&](const auto& d) { add_ghosts(d); }, domain_);
     build_incidence();
   }
@@ -223,7 +268,7 @@ class PowerDiagram {
       const bool all = cells_.on_hull[i] || cells_.dimension < D;
       for (std::size_t p = 0; p < planes.size(); ++p)
         if (all || (crossed_[std::size_t(i) * words + p / 64] >> (p % 64) & 1))
-          add_ghost(planes[p].reflect(sites_[i]), weights_[i], -1);
+          add_ghost(planes[p].reflect(points_[i]), point_weights_[i], -1);
     }
     insert_ghosts_from(n);
   }
@@ -257,7 +302,7 @@ class PowerDiagram {
         }
         if (!zero)
           for (Index i = 0; i < n; ++i) {
-            const Point y = sites_[i] + t;
+            const Point y = points_[i] + t;
             auto dist_out = [&](Scalar m) {  // distance from y to the outside of the box grown by m
               Scalar dd = std::numeric_limits<Scalar>::max();
               for (int k = 0; k < D; ++k) dd = std::min({dd, y[k] - (lo[k] - m), (hi[k] + m) - y[k]});
@@ -267,7 +312,7 @@ class PowerDiagram {
             // added_margin. The first round adds every copy, also those on an
             // upper face (the sites themselves lie in [lo, hi)).
             const bool inserted = added_margin > 0 && dist_out(added_margin) >= 0;
-            if (dist_out(margin) >= 0 && !inserted) add_ghost(y, weights_[i], i);
+            if (dist_out(margin) >= 0 && !inserted) add_ghost(y, point_weights_[i], i);
           }
         int k = 0;
         while (k < D && ++z[k] > reach) z[k++] = -reach;
@@ -295,7 +340,7 @@ class PowerDiagram {
         Scalar dd = std::numeric_limits<Scalar>::max();
         for (int m = 0; m < D; ++m) dd = std::min({dd, c[m] - (lo[m] - margin), (hi[m] + margin) - c[m]});
         for (Index i : cell)
-          if (i < size() && (dd <= 0 || dd * dd < (c - sites_[i]).squaredNorm() - weights_[i] + w_max))
+          if (i < size() && (dd <= 0 || dd * dd < (c - points_[i]).squaredNorm() - point_weights_[i] + w_max))
             covered.store(false, std::memory_order_relaxed);
       }
     });
@@ -311,15 +356,11 @@ class PowerDiagram {
         if (v < n) ++incidence_begin_[v + 1];
     for (Index i = 0; i < n; ++i) incidence_begin_[i + 1] += incidence_begin_[i];
     incidence_.resize(incidence_begin_[n]);
-    std::vector<Index> fill(incidence_begin_.begin(), incidence_begin_.end() - 1);
+    LargeVector<Index> fill(incidence_begin_.begin(), incidence_begin_.end() - 1);
     for (Index c = 0; c < Index(cells_.cells.size()); ++c)
       for (Index v : cells_.cells[c])
         if (v < n) incidence_[fill[v]++] = c;
-    // Canonical order: by vertex tuple (CGAL's cell order may depend on threads).
-    tbb::parallel_for(Index(0), n, [&](Index i) {
-      std::sort(incidence_.begin() + incidence_begin_[i], incidence_.begin() + incidence_begin_[i + 1],
-                [&](Index a, Index b) { return cells_.cells[a] < cells_.cells[b]; });
-    });
+    // Each list is in the cells' canonical (lexicographic) order.
   }
 
   // --------------------------------------------------------------- measures
@@ -344,10 +385,12 @@ class PowerDiagram {
     }
     constexpr Index grain = 256;
     const Index chunks = (n + grain - 1) / grain;
-    std::vector<std::vector<FacetType>> chunk_facets(chunks);
+    auto& chunk_facets = chunk_facets_;  // kept: rebuilds reuse the storage
+    chunk_facets.resize(chunks);
     tbb::parallel_for(Index(0), chunks, [&](Index chunk) {
       MeasureScratch scratch;
       auto& out = chunk_facets[chunk];
+      out.clear();
       for (Index i = chunk * grain; i < std::min(n, (chunk + 1) * grain); ++i) measure_cell(i, scratch, out);
     });
     std::vector<std::size_t> offset(chunks + 1, 0);
@@ -356,51 +399,75 @@ class PowerDiagram {
     tbb::parallel_for(Index(0), chunks, [&](Index c) {
       std::copy(chunk_facets[c].begin(), chunk_facets[c].end(), facets_.begin() + offset[c]);
     });
+    publish_measures();
     std::visit([&](const auto& d) { clip_to_domain(d); }, domain_);
+  }
+
+  /// Per-site results from internal to the caller's order: a gather per array
+  /// (sequential writes), cheaper than scattering from measure_cell.
+  void publish_measures() {
+    auto publish = [&](auto& values) {
+      std::remove_reference_t<decltype(values)> out(values.size());
+      tbb::parallel_for(tbb::blocked_range<Index>(0, size(), 4096), [&](const auto& r) {
+        for (Index i = r.begin(); i != r.end(); ++i) out[i] = values[rank_[i]];
+      });
+      values.swap(out);
+    };
+    publish(volume_);
+    publish(second_moment_);
+    publish(boundary_area_);
+    publish(centroid_);
+    publish(boundary_centroid_);
+    publish(boundary_normal_);
+    publish(hidden_);
+    publish(neighbour_count_);
   }
 
   struct MeasureScratch {
     CellAccumulator<D, Scalar> acc;
     std::conditional_t<(D == 2 || D == 3), CellAssembler<D, Scalar>, char> assembler;
   };
-  void measure_cell(Index i, MeasureScratch& scratch, std::vector<FacetType>& out) {
+  /// Measures of the cell of internal site k (stored at k; publish_measures
+  /// puts them in the caller's order).
+  void measure_cell(Index k, MeasureScratch& scratch, std::vector<FacetType>& out) {
     auto& acc = scratch.acc;
-    const Index n = size();
-    if (!cells_.present[i]) {
-      hidden_[i] = 1;
+    const Index i = order_[k];
+    if (!cells_.present[k]) {
+      hidden_[k] = 1;
       return;
     }
-    if (cells_.on_hull[i])
+    if (cells_.on_hull[k])
       throw numerical_error("PowerDiagram: site " + std::to_string(i) + " has an unbounded clipped cell (internal error)");
     acc.reset();
+    const std::span<const Index> incident(incidence_.data() + incidence_begin_[k],
+                                          std::size_t(incidence_begin_[k + 1] - incidence_begin_[k]));
     if constexpr (D == 2 || D == 3) {
-      const std::span<const Index> incident(incidence_.data() + incidence_begin_[i],
-                                            std::size_t(incidence_begin_[i + 1] - incidence_begin_[i]));
-      scratch.assembler.assemble(i, incident, cells_.cells, cells_.orientation, centers_, points_, point_weights_, acc);
+      scratch.assembler.assemble(k, incident, cells_, centers_, points_, point_weights_, acc);
     } else {
-      for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k)
-        accumulate_flags<D, D, Scalar>(i, cells_.cells[incidence_[k]], points_, point_weights_, acc);
+      for (Index c : incident) accumulate_flags<D, D, Scalar>(k, cells_.cells[c], points_, point_weights_, acc);
     }
-    volume_[i] = acc.volume;
-    second_moment_[i] = acc.second_moment;
-    centroid_[i] = acc.moment / acc.volume;
+    volume_[k] = acc.volume;
+    second_moment_[k] = acc.second_moment;
+    centroid_[k] = acc.moment / acc.volume;
     const Scalar area_tol = Scalar(1e-12) * std::pow(std::abs(acc.volume), Scalar(D - 1) / D);
+    const Point qi = points_[k];
     Scalar b_area = 0;
     Point b_moment = Point::Zero(), b_normal = Point::Zero();
     const std::size_t first = out.size();
     for (const auto& f : acc.facets) {
       const Point qj = points_[f.j];
-      const Point diff = qj - sites_[i];
+      const Point diff = qj - qi;
       const Scalar l = diff.norm();
-      const Index o = origin_[f.j];
-      if (o < 0) {  // mirror ghost: this facet lies on ∂Ω
+      if (origin_[f.j] < 0) {  // mirror ghost: this facet lies on ∂Ω
         b_area += f.area;
         b_moment += f.moment;
         b_normal += f.area * diff / l;
         continue;
       }
-      if (std::abs(f.area) > area_tol) ++neighbour_count_[i];
-      const Point shift = qj - sites_[o];
+      if (std::abs(f.area) > area_tol) ++neighbour_count_[k];
+      const Index o = order_[origin_[f.j]];
+      const Point shift = qj - points_[origin_[f.j]];
+      // each facet once, from its site of smaller index (periodic self-facets: positive shift)
       const bool mine = o > i || (o == i && std::lexicographical_compare(Point::Zero().eval().data(),
                                                                        Point::Zero().eval().data() + D,
                                                                        shift.data(), shift.data() + D));
@@ -410,18 +477,17 @@ class PowerDiagram {
       facet.j = o;
       facet.area = f.area;
       facet.length = l;
-      facet.centroid = f.area != 0 ? Point(f.moment / f.area) : Point(sites_[i] + diff / 2);
+      facet.centroid = f.area != 0 ? Point(f.moment / f.area) : Point(qi + diff / 2);
       facet.shift = shift;
       out.push_back(facet);
     }
-    (void)n;
     std::sort(out.begin() + first, out.end(), [](const FacetType& a, const FacetType& b) {
       if (a.j != b.j) return a.j < b.j;
       return std::lexicographical_compare(a.shift.data(), a.shift.data() + D, b.shift.data(), b.shift.data() + D);
     });
-    boundary_area_[i] = b_area;
-    boundary_normal_[i] = b_normal;
-    if (b_area != 0) boundary_centroid_[i] = b_moment / b_area;
+    boundary_area_[k] = b_area;
+    boundary_normal_[k] = b_normal;
+    if (b_area != 0) boundary_centroid_[k] = b_moment / b_area;
   }
 
   template <class Dom>
@@ -483,16 +549,17 @@ class PowerDiagram {
     std::vector<Point> poly;
     std::vector<Index> labels;
     if (i < 0 || i >= size() || hidden_[i]) return {poly, labels};
-    // Each incident triangle (i, a, b), oriented counter-clockwise, hands over
-    // to the next one across edge (i, b).
+    const Index k = rank_[i], n = size();
+    // Each incident triangle (k, a, b), oriented counter-clockwise, hands over
+    // to the next one across edge (k, b).
     struct Step { Index a, b; Point c; };
     std::vector<Step> steps;
-    for (Index k = incidence_begin_[i]; k < incidence_begin_[i + 1]; ++k) {
-      const auto& t = cells_.cells[incidence_[k]];
+    for (Index m = incidence_begin_[k]; m < incidence_begin_[k + 1]; ++m) {
+      const auto& t = cells_.cells[incidence_[m]];
       Index a = -1, b = -1;
       for (Index v : t)
-        if (v != i) (a < 0 ? a : b) = v;
-      if (orientation_2(sites_[i], points_[a], points_[b]) < 0) std::swap(a, b);
+        if (v != k) (a < 0 ? a : b) = v;
+      if (orientation_2(points_[k], points_[a], points_[b]) < 0) std::swap(a, b);
       steps.push_back({a, b, weighted_circumcenter<2, 2, Scalar>(t, points_, point_weights_)});
     }
     if (steps.empty()) return {poly, labels};
@@ -501,7 +568,7 @@ class PowerDiagram {
       auto it = std::find_if(steps.begin(), steps.end(), [&](const Step& s) { return s.a == a; });
       if (it == steps.end()) throw numerical_error("PowerDiagram: cell " + std::to_string(i) + " is not closed (internal error)");
       poly.push_back(it->c);
-      labels.push_back(it->b);
+      labels.push_back(it->b < n ? order_[it->b] : it->b);
       a = it->b;
     }
     return {poly, labels};
@@ -517,20 +584,22 @@ class PowerDiagram {
   PointList<D, Scalar> sites_;
   std::vector<Scalar> weights_;
   // sites followed by ghosts; origin_[k] = real site a ghost copies, -1 for mirrors
-  PointList<D, Scalar> points_;
-  std::vector<Scalar> point_weights_;
-  std::vector<Index> origin_;
+  LargeVector<Point> points_;
+  LargeVector<Scalar> point_weights_;
+  std::vector<Index> origin_;  // (internal indices)
+  std::vector<Index> order_, rank_;  // internal index -> caller's, and back
   RegularTriangulation<D, Traits> rt_;
   TriangulationCells<D> cells_;
-  std::vector<Index> incidence_begin_, incidence_;
-  std::vector<std::uint64_t> crossed_;  // add_ghosts: planes crossed by each cell
-  PointList<D, Scalar> centers_;        // D <= 3: weighted circumcenter of cells_.cells[c]
+  LargeVector<Index> incidence_begin_, incidence_;
+  LargeVector<std::uint64_t> crossed_;  // add_ghosts: planes crossed by each cell
+  LargeVector<Point> centers_;          // D <= 3: weighted circumcenter of cells_.cells[c]
+  std::vector<std::vector<FacetType>> chunk_facets_;  // compute_measures: facets per chunk of sites
   // results
-  std::vector<Scalar> volume_, second_moment_, boundary_area_;
-  PointList<D, Scalar> centroid_, boundary_centroid_, boundary_normal_;
-  std::vector<char> hidden_;
-  std::vector<Index> neighbour_count_;
-  std::vector<FacetType> facets_;
+  LargeVector<Scalar> volume_, second_moment_, boundary_area_;
+  LargeVector<Point> centroid_, boundary_centroid_, boundary_normal_;
+  LargeVector<char> hidden_;
+  LargeVector<Index> neighbour_count_;
+  LargeVector<FacetType> facets_;
 };
 
 template <int D, class Traits>
