@@ -83,6 +83,8 @@ void run(benchmark::State& state, bool ratio_targets, const Rho& rho) {
   state.counters["update_s"] = r.seconds_update;
   state.counters["measure_s"] = r.seconds_measure;
   state.counters["analyses"] = r.symbolic_analyses;
+  state.counters["factorizations"] = r.factorizations;
+  state.counters["cg"] = r.cg_iterations;
 }
 
 void BM_Capacity2D_Equal(benchmark::State& s) { run<2>(s, false, pdm::Uniform{}); }

@@ -4,7 +4,9 @@ set -euo pipefail
 pkgs=(build-essential cmake ninja-build ccache git pkg-config
       libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libceres-dev libboost-dev libtbb-dev
       libsuitesparse-dev libgtest-dev libgmock-dev libbenchmark-dev voro++-dev
-      libstb-dev libcairo2-dev libcli11-dev libcgal-demo)
+      libstb-dev libcairo2-dev libcli11-dev libcgal-demo
+      libopenblas0-serial)  # BLAS of CHOLMOD's supernodal Cholesky (Debian's alternatives prefer
+                            # it to ATLAS): 1.25x faster; serial, as threaded BLAS fights TBB
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -16,11 +16,24 @@
 
 namespace pdm {
 
+namespace detail {
+constexpr std::size_t huge_page = std::size_t(2) << 20;
+constexpr std::size_t large_block = std::size_t(4) << 20;  ///< smaller blocks use the ordinary heap
+/// A block of at least large_block bytes on transparent huge pages (nullptr
+/// if out of memory); release it with std::free.
+inline void* large_malloc(std::size_t bytes) noexcept {
+  const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
+  void* p = std::aligned_alloc(huge_page, rounded);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (p) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure changes nothing
+#endif
+  return p;
+}
+}  // namespace detail
+
 template <class T>
 struct LargeAllocator {
   using value_type = T;
-  static constexpr std::size_t huge_page = std::size_t(2) << 20;
-  static constexpr std::size_t threshold = std::size_t(4) << 20;
 
   LargeAllocator() noexcept = default;
   template <class U>
@@ -28,17 +41,13 @@ struct LargeAllocator {
 
   T* allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
-    if (bytes < threshold) return static_cast<T*>(::operator new(bytes, std::align_val_t(alignof(T))));
-    const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
-    void* p = std::aligned_alloc(huge_page, rounded);
+    if (bytes < detail::large_block) return static_cast<T*>(::operator new(bytes, std::align_val_t(alignof(T))));
+    void* p = detail::large_malloc(bytes);
     if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure changes nothing
-#endif
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < threshold)
+    if (n * sizeof(T) < detail::large_block)
       ::operator delete(p, std::align_val_t(alignof(T)));
     else
       std::free(p);

@@ -59,6 +59,8 @@ struct CapacityResult {
   int diagram_updates = 0;         ///< complex updates, line-search trials included
   int continuation_stages = 0;     ///< stages on ρ + ερ̄ (0: plain Newton on ρ)
   int symbolic_analyses = 0;       ///< sparsity-pattern analyses by the linear solver
+  int factorizations = 0;          ///< Cholesky factorizations (the other steps: conjugate gradients)
+  int cg_iterations = 0;           ///< conjugate-gradient iterations preconditioned by the last factor
   double max_relative_error = 0;   ///< max_i |V_i^ρ - V̄_i| / V̄_i at the end, V̄ rescaled to sum to |Ω|^ρ as measured at the start
   std::vector<double> error_history;     ///< max relative error before each step, and at the end
   std::vector<double> residual_history;  ///< ‖V̄ - V^ρ‖₂, same points
@@ -259,11 +261,12 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
         h.makeCompressed();
       }
       result.seconds_assembly += watch.lap();
-      const bool factored = solver.factorize(h);
-      result.seconds_factorization += watch.lap();
-      if (!factored) return Outcome::stalled;
-      const Vector dw = solver.solve(rhs);
-      result.seconds_solve += watch.lap();
+      // Nearby systems: CG preconditioned by the last factor, or a new one.
+      Vector dw;
+      const int factorizations = solver.factorizations();
+      const bool solved = solver.solve_near(h, rhs, dw, Scalar(1e-10));
+      (solver.factorizations() > factorizations ? result.seconds_factorization : result.seconds_solve) += watch.lap();
+      if (!solved) return Outcome::stalled;
       // Kitagawa-Mérigot-Thibert damping.
       const std::vector<Scalar> w0 = w;
       Scalar t = 1;
@@ -298,6 +301,8 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     result.converged = ok;
     result.max_relative_error = double(max_error(m.mass, target));
     result.symbolic_analyses = solver.analyses();
+    result.factorizations = solver.factorizations();
+    result.cg_iterations = solver.cg_iterations();
     result.message = std::move(message);
     if (!ok) {
       result.message += "; error history:";

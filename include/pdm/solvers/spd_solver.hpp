@@ -4,6 +4,14 @@
 // pdm::cholmod is linked (PDM_HAVE_CHOLMOD), Eigen's SimplicialLDLT otherwise
 // (or for a Scalar other than double). The symbolic analysis (fill-reducing
 // ordering) is reused while the sparsity pattern does not change.
+//
+// solve_near() serves sequences of nearby systems (the Newton iterations of
+// the capacity solve, whose Laplacian changes a little from one step to the
+// next): conjugate gradients preconditioned by the factor of the last matrix
+// factorized, and a new factorization only when they do not converge quickly.
+// (Reusing just the ordering does not work: a minimum-degree or nested-
+// dissection ordering of one Delaunay graph gives 5-7x the fill on a slightly
+// perturbed one.)
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -52,11 +60,49 @@ class SpdSolver {
     return ok_;
   }
   Vector solve(const Vector& b) const { return impl_.solve(b); }
+
+  /// Solves a x = b (a symmetric, both triangles stored) to the relative
+  /// residual `tolerance`: by preconditioned
+  /// conjugate gradients with the current factor when there is one of the
+  /// same size and they converge within `max_iterations`, else by factorizing
+  /// a. False if a is not positive definite.
+  bool solve_near(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations = 25) {
+    if (ok_ && rows_ == a.rows() && preconditioned_cg(a, b, x, tolerance, max_iterations)) return true;
+    if (!factorize(a)) return false;
+    ++factorizations_;
+    x = solve(b);
+    return true;
+  }
+  /// Factorizations done by solve_near (the other solves were iterative).
+  int factorizations() const { return factorizations_; }
+  /// Conjugate-gradient iterations done by solve_near, in all.
+  int cg_iterations() const { return cg_iterations_; }
   bool ok() const { return ok_; }
   /// Number of symbolic analyses performed (pattern changes).
   int analyses() const { return analyses_; }
 
  private:
+  bool preconditioned_cg(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations) {
+    const Scalar target = tolerance * b.norm();
+    x.setZero(b.size());
+    Vector r = b, z = solve(r), p = z, ap(b.size());
+    Scalar rz = r.dot(z);
+    for (int k = 0; k < max_iterations; ++k) {
+      if (r.norm() <= target) return true;
+      ++cg_iterations_;
+      ap.noalias() = a * p;  // a holds both triangles
+      const Scalar pap = p.dot(ap);
+      if (!(pap > 0)) return false;
+      const Scalar alpha = rz / pap;
+      x += alpha * p;
+      r -= alpha * ap;
+      z = solve(r);
+      const Scalar rz_next = r.dot(z);
+      p = z + (rz_next / rz) * p;
+      rz = rz_next;
+    }
+    return r.norm() <= target;
+  }
 #ifdef PDM_HAVE_CHOLMOD
   struct Cholmod : Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower> {
     Cholmod() { this->cholmod().print = 0; }  // failures are reported through info()
@@ -69,7 +115,7 @@ class SpdSolver {
   bool has_pattern_ = false, ok_ = false;
   Eigen::Index rows_ = 0;
   std::vector<typename Matrix::StorageIndex> outer_, inner_;
-  int analyses_ = 0;
+  int analyses_ = 0, factorizations_ = 0, cg_iterations_ = 0;
 };
 
 }  // namespace pdm
