@@ -21,6 +21,7 @@
 // so Simpson's rule is exact. Facets are split where they cross pixel edges.
 // Cost per cell: O(pixels covered + bands · vertices + facet length in pixels).
 // A facet lying exactly on a pixel edge takes the mean of the two pixels.
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -330,7 +331,7 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
   std::optional<FacetLocator<2, double>> locate;
   if (want_facets) locate.emplace(c);
   if (facet_moments) std::fill(m.facet_centroid.begin(), m.facet_centroid.end(), Point::Zero());
-  tbb::parallel_for(Index(0), n, [&](Index i) {
+  auto measure_one = [&](Index i) {
     if (c.is_hidden(i)) return;
     const Point qi = c.site(i);
     auto [poly, labels] = c.cell_polygon(i);
@@ -352,6 +353,10 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
       if (facet_moments) m.facet_centroid[hit.facet] += s.moment;  // ∫ρ(x - q_i), finished below
       if (covariance) m.facet_covariance[hit.facet] += s.second;
     }
+  };
+  // chunks of cells: one task per cell costs more in scheduling than small cells in integration
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 64), [&](const auto& r) {
+    for (Index i = r.begin(); i != r.end(); ++i) measure_one(i);
   });
   if (facet_moments) {
     // Raw moments about the owner's site -> centroids, covariances about them.

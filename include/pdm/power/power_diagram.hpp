@@ -550,34 +550,28 @@ class PowerDiagram {
     std::vector<Index> labels;
     if (i < 0 || i >= size() || hidden_[i]) return {poly, labels};
     const Index k = rank_[i], n = size();
-    // Each incident triangle (k, a, b), oriented counter-clockwise, hands over
-    // to the next one across edge (k, b).
-    struct Step { Index a, b; Point c; };
-    std::vector<Step> steps;
-    for (Index m = incidence_begin_[k]; m < incidence_begin_[k + 1]; ++m) {
-      const auto& t = cells_.cells[incidence_[m]];
-      Index a = -1, b = -1;
-      for (Index v : t)
-        if (v != k) (a < 0 ? a : b) = v;
-      if (orientation_2(points_[k], points_[a], points_[b]) < 0) std::swap(a, b);
-      steps.push_back({a, b, weighted_circumcenter<2, 2, Scalar>(t, points_, point_weights_)});
-    }
-    if (steps.empty()) return {poly, labels};
-    Index a = steps.front().a;
-    for (std::size_t count = 0; count < steps.size(); ++count) {
-      auto it = std::find_if(steps.begin(), steps.end(), [&](const Step& s) { return s.a == a; });
-      if (it == steps.end()) throw numerical_error("PowerDiagram: cell " + std::to_string(i) + " is not closed (internal error)");
-      poly.push_back(it->c);
-      labels.push_back(it->b < n ? order_[it->b] : it->b);
-      a = it->b;
+    const Index count = incidence_begin_[k + 1] - incidence_begin_[k];
+    if (count == 0) return {poly, labels};
+    poly.reserve(std::size_t(count));
+    labels.reserve(std::size_t(count));
+    // Counter-clockwise around q_k: triangle (k, a, b), positively oriented,
+    // hands over to its neighbour across edge (k, b), the one opposite a; the
+    // cell's vertex is the triangle's circumcenter, its edge to the next
+    // vertex separates k from b.
+    const Index start = incidence_[incidence_begin_[k]];
+    Index t = start;
+    for (Index step = 0; step < count; ++step) {
+      const auto& s = cells_.cells[t];
+      const int r = s[0] == k ? 0 : s[1] == k ? 1 : 2;
+      int pa = r == 0 ? 1 : 0, pb = r == 2 ? 1 : 2;
+      if (cells_.orientation[t] * detail::permutation_sign<3>({r, pa, pb}) < 0) std::swap(pa, pb);
+      poly.push_back(centers_[t]);
+      labels.push_back(s[pb] < n ? order_[s[pb]] : s[pb]);
+      t = cells_.adjacent[t][pa];
+      if (t < 0 || (t == start) != (step + 1 == count))
+        throw numerical_error("PowerDiagram: cell " + std::to_string(i) + " is not closed (internal error)");
     }
     return {poly, labels};
-  }
-  static int orientation_2(const Point& p, const Point& q, const Point& r)
-    requires(D == 2)
-  {
-    return CGAL::orientation(CGAL::Epick::Point_2(p[0], p[1]), CGAL::Epick::Point_2(q[0], q[1]),
-                             CGAL::Epick::Point_2(r[0], r[1]));
   }
 
   AnyDomain<D> domain_;

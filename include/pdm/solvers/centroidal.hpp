@@ -119,8 +119,9 @@ CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptio
     for (Index i = 0; i < n; ++i) q[i] = c.site(i);
     return q;
   };
-  // Builds the diagram at sites q (fixed weights); false if q is not admissible.
-  auto move_to = [&](PointList<D, Scalar> q) {
+  // Builds the diagram at sites q (fixed weights) and, with `remeasure`, its
+  // measures; false if q is not admissible.
+  auto move_to = [&](PointList<D, Scalar> q, bool remeasure = true) {
     if (!detail::place_sites(c, q)) return false;
     try {
       c.set_sites(std::span<const Point>(q));
@@ -130,7 +131,7 @@ CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptio
     } catch (const numerical_error&) {
       return false;
     }
-    m = measure(c, density, parts);
+    if (remeasure) m = measure(c, density, parts);
     return true;
   };
   auto energy = [&]() { return capacity_energy(c, m, tspan); };
@@ -172,7 +173,8 @@ CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptio
       PointList<D, Scalar> q = q0;
       for (Index i = 0; i < n; ++i)
         if (m.mass[i] > 0) q[i] = m.centroid[i];  // q_i <- b_i^ρ
-      moved = move_to(q);
+      // with capacities enforced, the next capacity solve measures the new diagram
+      moved = move_to(q, !options.enforce_capacities);
     } else {
       // Descent direction: -g, or the (shifted) Newton step (2.25).
       Vector dir = -g;
