@@ -38,6 +38,22 @@ int permutation_sign(const std::array<int, N>& p) {
     for (std::size_t b = a + 1; b < N; ++b) inversions += p[a] > p[b];
   return inversions % 2 ? -1 : 1;
 }
+/// Position of vertex i in simplex s (id c, for the error message).
+template <class S>
+int vertex_position(Index i, const S& s, Index c) {
+  for (int p = 0; p < int(s.size()); ++p)
+    if (s[p] == i) return p;
+  throw numerical_error("simplex " + std::to_string(c) + " does not contain site " + std::to_string(i));
+}
+/// 2D: positions {r, a, b} in triangle s (ascending vertices, sign
+/// `orientation`) with s[r] = i and (s[r], s[a], s[b]) counter-clockwise.
+template <class S>
+std::array<int, 3> counter_clockwise_from(Index i, const S& s, int orientation, Index c) {
+  const int r = vertex_position(i, s, c);
+  const int a = r == 0 ? 1 : 0, b = r == 2 ? 1 : 2;
+  if (orientation * permutation_sign<3>({r, a, b}) > 0) return {r, a, b};
+  return {r, b, a};
+}
 }  // namespace detail
 
 /// Per-thread scratch for CellAssembler::assemble (reused across cells, no
@@ -61,11 +77,9 @@ class CellAssembler {
     if constexpr (D == 2) {
       for (Index c : incident) {
         const auto& s = tc.cells[std::size_t(c)];
-        const int r = position_of(i, s, c);
-        const int pa = r == 0 ? 1 : 0, pb = r == 2 ? 1 : 2;
-        // edge (i, s[pa]) has l = s[pb] on the side sab, edge (i, s[pb]) the other
-        const int sab = tc.orientation[std::size_t(c)] * detail::permutation_sign<3>({r, pa, pb});
-        const int pj = sab > 0 ? pa : pb, pl = sab > 0 ? pb : pa;  // this simplex is σ of edge (i, s[pj])
+        // (i, j, l) counter-clockwise: this simplex is σ of edge (i, j)
+        const auto ccw = detail::counter_clockwise_from(i, s, tc.orientation[std::size_t(c)], c);
+        const int pj = ccw[1], pl = ccw[2];
         const Index tau = tc.adjacent[std::size_t(c)][pl];
         if (tau < 0) fail(i);
         const V ct = circumcenters[std::size_t(tau)], cs = circumcenters[std::size_t(c)];
@@ -103,7 +117,7 @@ class CellAssembler {
       for (std::size_t t = 0; t < incident.size(); ++t) {
         const Index c = incident[t];
         const auto& s = tc.cells[std::size_t(c)];
-        const int r = position_of(i, s, c);
+        const int r = detail::vertex_position(i, s, c);
         std::array<int, D> others;  // positions of the other vertices, ascending
         for (int p = 0, m = 0; p <= D; ++p)
           if (p != r) others[m++] = p;
@@ -123,13 +137,6 @@ class CellAssembler {
   }
 
  private:
-  template <class S>
-  static int position_of(Index i, const S& s, Index c) {
-    for (int p = 0; p <= D; ++p)
-      if (s[p] == i) return p;
-    throw numerical_error("CellAssembler: simplex " + std::to_string(c) + " does not contain site " + std::to_string(i));
-  }
-
   // 2D: triangle (q_i, c_τ, c_σ).
   static void add_simplex(const V& qi, const V& ct, const V& cs, CellAccumulator<D, Scalar>& acc) {
     const V y1 = ct - qi, y2 = cs - qi;

@@ -562,9 +562,8 @@ class PowerDiagram {
     Index t = start;
     for (Index step = 0; step < count; ++step) {
       const auto& s = cells_.cells[t];
-      const int r = s[0] == k ? 0 : s[1] == k ? 1 : 2;
-      int pa = r == 0 ? 1 : 0, pb = r == 2 ? 1 : 2;
-      if (cells_.orientation[t] * detail::permutation_sign<3>({r, pa, pb}) < 0) std::swap(pa, pb);
+      const auto ccw = detail::counter_clockwise_from(k, s, cells_.orientation[t], t);
+      const int pa = ccw[1], pb = ccw[2];
       poly.push_back(centers_[t]);
       labels.push_back(s[pb] < n ? order_[s[pb]] : s[pb]);
       t = cells_.adjacent[t][pa];
