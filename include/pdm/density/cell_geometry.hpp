@@ -3,10 +3,20 @@
 // the cell geometry itself. PowerDiagram<D> provides it as
 //   for_each_cell_simplex(i, visit)  the signed orthoschemes (p_0 = q_i, ..., p_D)
 //                                    whose signed sum is cell i (any D), and
-//   cell_polygon(i)                  (2D) the cell as a counter-clockwise polygon,
+//   cell_polygon(i, poly, labels)    (2D) the cell as a counter-clockwise polygon,
+//                                    into the caller's buffers (cell_polygon(i)
+//                                    returns fresh ones),
 // each piece labelled with the extended index g of the site across it (a real
 // site, or a ghost: a mirror image for ∂Ω, a periodic copy). FacetLocator maps
-// (i, g) back to the facet of c.facets() it lies on.
+// (i, g) back to the facet of c.facets() it lies on. A complex may also offer
+//   spatial_order()                  a permutation of its cells with spatial
+//                                    locality (PowerDiagram: Morton order),
+// which for_each_cell follows so that neighbouring cells are integrated
+// together (their geometry shares cache lines).
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <limits>
 #include <vector>
@@ -24,9 +34,32 @@ concept SimplicialCells = EmbeddedComplex<C> && requires(const C& c, Index i) {
 };
 
 template <class C>
-concept PolygonalCells = SimplicialCells<C> && (C::dimension == 2) && requires(const C& c, Index i) {
-  c.cell_polygon(i);
+concept PolygonalCells = SimplicialCells<C> && (C::dimension == 2) && requires(const C& c, Index i, std::vector<Vec<2, typename C::Scalar>>& poly,
+                                                                    std::vector<Index>& labels) {
+  c.cell_polygon(i, poly, labels);
 };
+
+namespace detail {
+/// Calls f(i, scratch) for every cell i of c, in parallel (chunks of `grain`
+/// cells), in c.spatial_order() when the complex has one; `scratch` is one
+/// Scratch per thread, reused across its cells (no allocation per cell once
+/// warmed up). f must only write what belongs to cell i, so the results do not
+/// depend on the order or the thread count.
+struct NoScratch {};
+template <class Scratch = NoScratch, Complex C, class F>
+void for_each_cell(const C& c, Index grain, F&& f) {
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  tbb::parallel_for(tbb::blocked_range<Index>(0, c.size(), grain), [&](const tbb::blocked_range<Index>& r) {
+    Scratch& s = scratch.local();
+    for (Index k = r.begin(); k != r.end(); ++k) {
+      if constexpr (requires { c.spatial_order(); })
+        f(c.spatial_order()[std::size_t(k)], s);
+      else
+        f(k, s);
+    }
+  });
+}
+}  // namespace detail
 
 /// Facet lookup by (cell, neighbour across, periodic shift). Refers to the
 /// complex's facets: valid until the complex is updated.

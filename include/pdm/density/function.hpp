@@ -15,8 +15,6 @@
 // of faces) may lie a little outside the cell or even outside Ω, so ρ must be
 // defined and smooth on a neighbourhood of Ω. On a periodic domain ρ is
 // evaluated at the periodic representative of each point.
-#include <tbb/parallel_for.h>
-
 #include <optional>
 #include <type_traits>
 #include <utility>
@@ -98,7 +96,7 @@ DensityMeasures<C::dimension, typename C::Scalar> measure(const C& c,
   // Facet sums in the frame of the owner, about q_i: mass, ∫ρ(x - q_i), ∫ρ(x - q_i)(x - q_i)^T.
   PointList<D, Scalar> facet_moment(facet_moments ? facets.size() : 0, Point::Zero());
 
-  tbb::parallel_for(Index(0), n, [&](Index i) {
+  detail::for_each_cell(c, 16, [&](Index i, detail::NoScratch&) {
     const Point qi = c.site(i);
     Scalar mass = 0, second = 0;
     Point moment = Point::Zero();

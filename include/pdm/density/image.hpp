@@ -21,9 +21,6 @@
 // so Simpson's rule is exact. Facets are split where they cross pixel edges.
 // Cost per cell: O(pixels covered + bands · vertices + facet length in pixels).
 // A facet lying exactly on a pixel edge takes the mean of the two pixels.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -152,16 +149,22 @@ inline void clip_y(const std::vector<Vec<2>>& in, double y0, bool keep_above, st
   }
 }
 
+/// Work buffers of integrate_polygon, reused across cells.
+struct PolygonScratch {
+  std::vector<Vec<2>> above, band, lower, upper;
+};
+
 /// Exact integrals of the image over the convex polygon `poly` (coordinates
 /// relative to grid.origin, either orientation).
-inline PolygonIntegrals integrate_polygon(const ImageGrid& grid, const std::vector<Vec<2>>& poly) {
+inline PolygonIntegrals integrate_polygon(const ImageGrid& grid, const std::vector<Vec<2>>& poly,
+                                          PolygonScratch& scratch) {
   PolygonIntegrals out;
   if (poly.size() < 3) return out;
   double ymin = poly[0][1], ymax = poly[0][1];
   for (const auto& p : poly) ymin = std::min(ymin, p[1]), ymax = std::max(ymax, p[1]);
   long b0 = grid.cell_of(1, ymin), b1 = grid.cell_of(1, ymax);
   if (!grid.periodic) b0 = std::max(b0, 0L), b1 = std::min(b1, grid.count(1) - 1);
-  std::vector<Vec<2>> above, band, lower, upper;
+  auto& [above, band, lower, upper] = scratch;
   for (long b = b0; b <= b1; ++b) {
     const double ya = grid.line(1, b), yb = grid.line(1, b + 1);
     clip_y(poly, ya, true, above);
@@ -331,32 +334,35 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
   std::optional<FacetLocator<2, double>> locate;
   if (want_facets) locate.emplace(c);
   if (facet_moments) std::fill(m.facet_centroid.begin(), m.facet_centroid.end(), Point::Zero());
-  auto measure_one = [&](Index i) {
+  struct Scratch {
+    std::vector<Point> poly;
+    std::vector<Index> labels;
+    detail::PolygonScratch polygon;
+    std::vector<double> ts;
+  };
+  // chunks of cells: one task per cell costs more in scheduling than small cells in integration
+  detail::for_each_cell<Scratch>(c, 64, [&](Index i, Scratch& s) {
     if (c.is_hidden(i)) return;
     const Point qi = c.site(i);
-    auto [poly, labels] = c.cell_polygon(i);
+    auto& [poly, labels, polygon, ts] = s;
+    c.cell_polygon(i, poly, labels);
     for (auto& p : poly) p -= qi;
     const detail::ImageGrid grid{image, periodic, qi};
-    const PolygonIntegrals cell = detail::integrate_polygon(grid, poly);
+    const PolygonIntegrals cell = detail::integrate_polygon(grid, poly, polygon);
     m.mass[i] = cell.mass;
     if (moments && cell.mass > 0) {
       m.centroid[i] = qi + cell.moment / cell.mass;
       m.second_moment[i] = cell.second;
     }
     if (!want_facets) return;
-    std::vector<double> ts;
     for (std::size_t k = 0; k < poly.size(); ++k) {
       const auto hit = locate->locate_extended(c, i, labels[k]);
       if (hit.facet < 0 || !hit.owner) continue;  // ∂Ω, or integrated by the owner
-      const SegmentIntegrals s = detail::integrate_segment(grid, poly[k], poly[(k + 1) % poly.size()], ts);
-      m.facet_mass[hit.facet] += s.mass;
-      if (facet_moments) m.facet_centroid[hit.facet] += s.moment;  // ∫ρ(x - q_i), finished below
-      if (covariance) m.facet_covariance[hit.facet] += s.second;
+      const SegmentIntegrals seg = detail::integrate_segment(grid, poly[k], poly[(k + 1) % poly.size()], ts);
+      m.facet_mass[hit.facet] += seg.mass;
+      if (facet_moments) m.facet_centroid[hit.facet] += seg.moment;  // ∫ρ(x - q_i), finished below
+      if (covariance) m.facet_covariance[hit.facet] += seg.second;
     }
-  };
-  // chunks of cells: one task per cell costs more in scheduling than small cells in integration
-  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 64), [&](const auto& r) {
-    for (Index i = r.begin(); i != r.end(); ++i) measure_one(i);
   });
   if (facet_moments) {
     // Raw moments about the owner's site -> centroids, covariances about them.

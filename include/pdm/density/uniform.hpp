@@ -3,8 +3,6 @@
 // ∫|x - q_i|², A_ij, b_ij), copied, so it costs nothing extra. The facet
 // covariances (Hessian 2.25) are integrated exactly over the signed
 // orthoschemes of each cell.
-#include <tbb/parallel_for.h>
-
 #include <string>
 
 #include "pdm/density/cell_geometry.hpp"
@@ -45,7 +43,7 @@ void uniform_facet_covariance(const C& c, DensityMeasures<C::dimension, typename
   using Point = Vec<D, Scalar>;
   const FacetLocator<D, Scalar> locate(c);
   const auto facets = c.facets();
-  tbb::parallel_for(Index(0), c.size(), [&](Index i) {
+  for_each_cell(c, 64, [&](Index i, NoScratch&) {
     const Point qi = c.site(i);
     c.for_each_cell_simplex(i, [&](const Flag<D, D, Scalar>& flag) {
       const auto hit = locate.locate_extended(c, i, flag.neighbour);

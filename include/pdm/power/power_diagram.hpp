@@ -137,8 +137,19 @@ class PowerDiagram {
   std::pair<std::vector<Point>, std::vector<Index>> cell_polygon(Index i) const
     requires(D == 2)
   {
-    return convex_cell_polygon(i);
+    std::pair<std::vector<Point>, std::vector<Index>> out;
+    convex_cell_polygon(i, out.first, out.second);
+    return out;
   }
+  /// The same into the caller's buffers (cleared first), for loops over cells.
+  void cell_polygon(Index i, std::vector<Point>& poly, std::vector<Index>& labels) const
+    requires(D == 2)
+  {
+    convex_cell_polygon(i, poly, labels);
+  }
+  /// The sites in Morton order (a permutation of 0..size()-1): loops over the
+  /// cells in this order touch the diagram's memory nearly sequentially.
+  std::span<const Index> spatial_order() const { return order_; }
 
  private:
   // ------------------------------------------------------------- validation
@@ -507,7 +518,9 @@ class PowerDiagram {
     std::vector<std::vector<FacetType>> per_site(n);
     tbb::parallel_for(Index(0), n, [&](Index i) {
       if (hidden_[i]) return;
-      auto [poly, labels] = convex_cell_polygon(i);
+      std::vector<Point> poly;
+      std::vector<Index> labels;
+      convex_cell_polygon(i, poly, labels);
       for (auto& l : labels)
         if (l >= n) l = -1;  // mirror ghost: an edge on the bounding box
       const auto m = d.clip_cell_measures(sites_[i], poly, labels);
@@ -543,17 +556,15 @@ class PowerDiagram {
     requires(D != 2)
   {}
 
-  std::pair<std::vector<Point>, std::vector<Index>> convex_cell_polygon(Index i) const
+  void convex_cell_polygon(Index i, std::vector<Point>& poly, std::vector<Index>& labels) const
     requires(D == 2)
   {
-    std::vector<Point> poly;
-    std::vector<Index> labels;
-    if (i < 0 || i >= size() || hidden_[i]) return {poly, labels};
+    poly.clear();
+    labels.clear();
+    if (i < 0 || i >= size() || hidden_[i]) return;
     const Index k = rank_[i], n = size();
     const Index count = incidence_begin_[k + 1] - incidence_begin_[k];
-    if (count == 0) return {poly, labels};
-    poly.reserve(std::size_t(count));
-    labels.reserve(std::size_t(count));
+    if (count == 0) return;
     // Counter-clockwise around q_k: triangle (k, a, b), positively oriented,
     // hands over to its neighbour across edge (k, b), the one opposite a; the
     // cell's vertex is the triangle's circumcenter, its edge to the next
@@ -570,7 +581,6 @@ class PowerDiagram {
       if (t < 0 || (t == start) != (step + 1 == count))
         throw numerical_error("PowerDiagram: cell " + std::to_string(i) + " is not closed (internal error)");
     }
-    return {poly, labels};
   }
 
   AnyDomain<D> domain_;

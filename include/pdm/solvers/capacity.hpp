@@ -114,10 +114,16 @@ void laplacian_components(const C& c, const std::vector<typename C::Scalar>& fac
 /// Solves for the weights of `c` that give cell i the mass targets[i] under
 /// `density`; leaves c updated at the solution. Targets must be positive and
 /// sum to |Ω|^ρ (relative tolerance options.target_tolerance).
+///
+/// `measures`: on entry, unless empty or options.start_from_zero, the measures
+/// of c's current state under `density` (saves measuring it again); on return,
+/// those of the solution. Every trial computes measures.parts (at least
+/// capacity_parts), so a caller that needs the moments afterwards (Lloyd,
+/// Algorithm 1) asks for them here and gets them without another pass.
 template <MutableComplex C, class Rho = Uniform>
   requires DensityFor<Rho, C>
-CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> targets, const Rho& density = {},
-                                const CapacityOptions& options = {}) {
+CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> targets, const Rho& density,
+                                const CapacityOptions& options, DensityMeasures<C::dimension, typename C::Scalar>& measures) {
   using Scalar = typename C::Scalar;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   constexpr bool uniform = std::is_same_v<Rho, Uniform>;
@@ -152,15 +158,17 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     result.seconds_update += watch.lap();
     return true;
   };
+  const MeasureParts parts = normalized(measures.parts | capacity_parts);
   auto measure_now = [&]() {
     watch.lap();
-    auto m = measure(c, density, capacity_parts);
+    auto mm = measure(c, density, parts);
     result.seconds_measure += watch.lap();
-    return m;
+    return mm;
   };
   if (options.start_from_zero && !update(w))
     throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
-  auto m = measure_now();
+  auto& m = measures;
+  if (options.start_from_zero || m.size() != n || !has(m.parts, capacity_parts)) m = measure_now();
 
   const Scalar total_mass = m.total_mass();
   if (!(total_mass > 0) || !std::isfinite(total_mass))
@@ -368,6 +376,15 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
                          "density with disconnected support); max relative error " +
                              detail::sci(double(max_error(m.mass, target))));
   }
+}
+
+/// The same, measuring the current state first.
+template <MutableComplex C, class Rho = Uniform>
+  requires DensityFor<Rho, C>
+CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> targets, const Rho& density = {},
+                                const CapacityOptions& options = {}) {
+  DensityMeasures<C::dimension, typename C::Scalar> measures;
+  return solve_capacities(c, targets, density, options, measures);
 }
 
 /// Convenience: equal targets |Ω|^ρ / n for every cell.

@@ -143,14 +143,21 @@ CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptio
   const Scalar beta_lloyd = Scalar(1) / (2 * total_mass / n);
   Scalar beta = beta_lloyd;
   bool lloyd_phase = options.method == CentroidalMethod::schedule;
+  bool measured = true;  // m holds the measures of the current state
   for (;;) {
     if (options.enforce_capacities) {
+      // m: the measures of the current state (after a Lloyd move: none yet);
+      // on return those of the solution, with the moments the next step needs.
       detail::Stopwatch cap;
-      const auto r = solve_capacities(c, tspan, density, options.capacity);
+      if (!measured) {
+        m = DensityMeasures<D, Scalar>{};
+        m.parts = parts;
+      }
+      const auto r = solve_capacities(c, tspan, density, options.capacity, m);
       result.capacity_iterations += r.iterations;
       result.seconds_capacity += cap.lap();
-      m = measure(c, density, parts);
     }
+    measured = true;
     const Vector g = sites_gradient(c, m);
     const Scalar f = energy();
     const Scalar gnorm = g.norm() / scale;
@@ -175,6 +182,7 @@ CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptio
         if (m.mass[i] > 0) q[i] = m.centroid[i];  // q_i <- b_i^ρ
       // with capacities enforced, the next capacity solve measures the new diagram
       moved = move_to(q, !options.enforce_capacities);
+      measured = !options.enforce_capacities;
     } else {
       // Descent direction: -g, or the (shifted) Newton step (2.25).
       Vector dir = -g;
