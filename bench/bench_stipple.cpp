@@ -8,7 +8,9 @@
 //                      2048 x 2048;
 //   BM_BlueNoiseTorus/N  constant density on the periodic unit square.
 // Counters: rounds (restarts + 1), steps (Lloyd + gradient), newton (capacity
-// iterations), err (final max relative capacity error). Where the time goes
+// iterations), err (final max relative capacity error), factor and cg (the
+// capacity solves' Cholesky factorizations and conjugate-gradient iterations),
+// cap_s (seconds in capacity solves). Where the time goes
 // (diagram, clipping, exact integration, linear solves): run under `perf
 // record` (docs/benchmarks.md).
 //
@@ -55,6 +57,9 @@ void report(benchmark::State& state, const pdm::BlueNoiseResult<D>& r) {
   state.counters["steps"] = r.position_steps;
   state.counters["newton"] = r.capacity_iterations;
   state.counters["err"] = r.max_relative_error;
+  state.counters["factor"] = r.factorizations;
+  state.counters["cg"] = r.cg_iterations;
+  state.counters["cap_s"] = r.seconds_capacity;
 }
 
 void BM_Stipple(benchmark::State& state) {

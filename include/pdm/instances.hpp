@@ -26,6 +26,8 @@
   KEYWORD template class PowerDiagram<D>;                                                                     \
   KEYWORD template CapacityResult solve_capacities(PowerDiagram<D>&, std::span<const double>, const Uniform&, \
                                                    const CapacityOptions&);                                   \
+  KEYWORD template CapacityResult solve_capacities(PowerDiagram<D>&, std::span<const double>, const Uniform&, \
+                                                   const CapacityOptions&, CapacityState<D>&);                \
   KEYWORD template CentroidalResult centroidal(PowerDiagram<D>&, const Uniform&, const CentroidalOptions&);   \
   KEYWORD template BlueNoiseResult<D> blue_noise(PowerDiagram<D>&, const Uniform&, const BlueNoiseOptions&);  \
   }
@@ -35,6 +37,9 @@
   namespace pdm {                                                                                          \
   KEYWORD template CapacityResult solve_capacities(PowerDiagram<2>&, std::span<const double>,              \
                                                    const ImageDensity&, const CapacityOptions&);           \
+  KEYWORD template CapacityResult solve_capacities(PowerDiagram<2>&, std::span<const double>,              \
+                                                   const ImageDensity&, const CapacityOptions&,            \
+                                                   CapacityState<2>&);                                     \
   KEYWORD template CentroidalResult centroidal(PowerDiagram<2>&, const ImageDensity&,                      \
                                                const CentroidalOptions&);                                  \
   KEYWORD template BlueNoiseResult<2> blue_noise(PowerDiagram<2>&, const ImageDensity&,                    \

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pdm/core/concepts.hpp"
+#include "pdm/density/cell_geometry.hpp"
 #include "pdm/domain/box.hpp"
 #include "pdm/domain/convex_polytope.hpp"
 #include "pdm/domain/periodic_box.hpp"
@@ -216,6 +217,9 @@ static_assert(pdm::MovableComplex<pdm::PowerDiagram<2>> && pdm::EmbeddedComplex<
 static_assert(pdm::MovableComplex<pdm::PowerDiagram<3>> && pdm::EmbeddedComplex<pdm::PowerDiagram<3>>);
 static_assert(pdm::MovableComplex<pdm::PowerDiagram<4>> && pdm::EmbeddedComplex<pdm::PowerDiagram<4>>);
 static_assert(pdm::MovableComplex<pdm::PowerDiagram<5>> && pdm::EmbeddedComplex<pdm::PowerDiagram<5>>);
+// The cell geometry that density integration uses (density/cell_geometry.hpp).
+static_assert(pdm::PolygonalCells<pdm::PowerDiagram<2>> && pdm::SimplicialCells<pdm::PowerDiagram<3>> &&
+              !pdm::PolygonalCells<pdm::PowerDiagram<3>> && pdm::SimplicialCells<pdm::PowerDiagram<5>>);
 // A weighted triangulation of a surface: weights change, its dual cells are not flat.
 static_assert(pdm::MutableComplex<pdm::WeightedTriangulation<>> && !pdm::EmbeddedComplex<pdm::WeightedTriangulation<>>);
 

@@ -195,6 +195,49 @@ TEST(Capacity, WarmStartFromCurrentWeights) {
   EXPECT_GT(again.iterations, warm.iterations);
 }
 
+// CapacityState (a sequence of solves, as in Algorithm 1): the measures it
+// returns are those of the solution, with the parts the caller asked for, bit
+// for bit a fresh measurement; a second solve after a small change of the
+// targets starts from them and reuses the factor through conjugate gradients.
+TEST(Capacity, StateCarriesMeasuresAndTheFactorBetweenSolves) {
+  const pdm::ImageDensity rho = pdm_test::random_image(16, 31);
+  std::mt19937_64 rng(32);
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(800, 32));
+  auto targets = ratio_targets(800, 10, rho.total_mass(), 33);
+  pdm::CapacityState<2> state;
+  state.measures.parts = pdm::MeasureParts::standard;
+  const auto first = pdm::solve_capacities(pd, std::span<const double>(targets), rho, {}, state);
+  ASSERT_TRUE(first.converged);
+  EXPECT_GE(first.factorizations, 1);
+  auto expect_fresh = [&] {
+    const auto fresh = pdm::measure(pd, rho, pdm::MeasureParts::standard);
+    const auto& m = state.measures;
+    ASSERT_TRUE(m.parts == fresh.parts);
+    ASSERT_EQ(m.size(), fresh.size());
+    ASSERT_EQ(m.facet_mass.size(), fresh.facet_mass.size());
+    int mismatches = 0;
+    for (Index i = 0; i < pd.size(); ++i)
+      mismatches += m.mass[i] != fresh.mass[i] || m.centroid[i] != fresh.centroid[i] ||
+                    m.second_moment[i] != fresh.second_moment[i];
+    for (std::size_t k = 0; k < m.facet_mass.size(); ++k) mismatches += m.facet_mass[k] != fresh.facet_mass[k];
+    EXPECT_EQ(mismatches, 0);
+  };
+  expect_fresh();
+
+  std::uniform_real_distribution<double> nudge(-1e-3, 1e-3);
+  double s = 0;
+  for (auto& t : targets) s += t *= 1 + nudge(rng);
+  for (auto& t : targets) t *= rho.total_mass() / s;
+  const auto second = pdm::solve_capacities(pd, std::span<const double>(targets), rho, {}, state);
+  ASSERT_TRUE(second.converged);
+  EXPECT_EQ(second.factorizations, 0) << "the first solve's factor preconditions the second";
+  EXPECT_GT(second.cg_iterations, 0);
+  EXPECT_EQ(second.diagram_updates, second.iterations) << "full Newton steps: no halving";
+  expect_fresh();
+  const auto m = pdm::measure(pd, rho, pdm::capacity_parts);
+  for (Index i = 0; i < pd.size(); ++i) EXPECT_LE(std::abs(m.mass[i] - targets[i]) / targets[i], 1e-10);
+}
+
 TEST(Capacity, StopsOnTheCallersTolerance) {
   pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(500, 17));
   const auto targets = ratio_targets(500, 10, 1.0, 18);

@@ -18,13 +18,7 @@ using P2 = pdm::Vec<2>;
 
 namespace {
 
-pdm::ImageDensity random_image(int size, unsigned seed, double zero_fraction) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  std::vector<double> v(std::size_t(size) * size);
-  for (auto& x : v) x = u(rng) < zero_fraction ? 0.0 : 0.2 + u(rng);
-  return pdm::ImageDensity(size, size, std::move(v), P2(0, 0), P2(1, 1));
-}
+using pdm_test::random_image;
 
 struct Probe {
   double energy;

@@ -6,6 +6,7 @@
 // preconditioner no longer fits.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "pdm/density/uniform.hpp"
@@ -109,5 +110,34 @@ TEST(SpdSolver, SolveNearReportsAnIndefiniteMatrix) {
   Vector x;
   EXPECT_FALSE(solver.solve_near(a, Vector::Ones(2), x, 1e-12));
 }
+
+#ifdef PDM_HAVE_CHOLMOD
+// CHOLMOD picks simplicial or supernodal per pattern (flops / nnz(L) against
+// the switch SpdSolver sets): a 2D diagram of 300 sites is simplicial, a 3D
+// one of 4000 sites supernodal; both solve to the dense / LDLT answer.
+TEST(SpdSolver, SimplicialAndSupernodalFactorsAgreeWithAnIndependentSolver) {
+  const Matrix small = diagram_laplacian(random_sites(300, 9), 0.1, 10);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.001, 0.999);
+  pdm::PointList<3> q3(4000);
+  for (auto& p : q3) p = pdm::Vec<3>(u(rng), u(rng), u(rng));
+  pdm::PowerDiagram<3> pd3(pdm::Box<3>(), q3);
+  Matrix big = pdm::laplacian(pd3);
+  for (pdm::Index i = 0; i < big.rows(); ++i) big.coeffRef(i, i) += 1.0 / double(big.rows());
+  big.makeCompressed();
+  for (const Matrix* a : std::array<const Matrix*, 2>{&small, &big}) {
+    const bool expect_super = a == &big;
+    Vector b = Vector::LinSpaced(a->rows(), -1, 1);
+    pdm::SpdSolver<double> solver;
+    ASSERT_TRUE(solver.factorize(*a));
+    EXPECT_EQ(solver.supernodal(), expect_super) << a->rows() << " unknowns";
+    const Vector x = solver.solve(b);
+    Eigen::SimplicialLDLT<Matrix> ldlt(*a);
+    const Vector y = ldlt.solve(b);
+    EXPECT_LE((x - y).norm(), 1e-9 * y.norm());
+    EXPECT_LE(relative_residual(*a, x, b), 1e-12);
+  }
+}
+#endif
 
 }  // namespace

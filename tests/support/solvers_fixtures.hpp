@@ -3,9 +3,20 @@
 // tests/density.
 #include <random>
 
+#include "pdm/density/image.hpp"
 #include "pdm/power/power_diagram.hpp"
 
 namespace pdm_test {
+
+/// A size x size image on the unit square with values in [0.2, 1.2), a
+/// fraction `zero_fraction` of the pixels set to 0.
+inline pdm::ImageDensity random_image(int size, unsigned seed, double zero_fraction = 0) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> v(std::size_t(size) * size);
+  for (auto& x : v) x = u(rng) < zero_fraction ? 0.0 : 0.2 + u(rng);
+  return pdm::ImageDensity(size, size, std::move(v), pdm::Vec<2>(0, 0), pdm::Vec<2>(1, 1));
+}
 
 /// n uniform random sites strictly inside [lo, hi]^D (margin keeps them off ∂Ω).
 template <int D>

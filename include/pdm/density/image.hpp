@@ -200,41 +200,55 @@ inline PolygonIntegrals integrate_polygon(const ImageGrid& grid, const std::vect
       xe = std::min(xe, grid.line(0, grid.count(0)));
     }
     if (!(xe > xs)) continue;
-    // Sweep the breakpoints: chain vertices and column lines.
+    // Sweep the breakpoints: chain vertices and column lines. Between two
+    // breakpoints both chains are straight: l(x), u(x) from their end values.
     std::size_t il = 0, iu = 0;
-    auto value_on = [](const std::vector<Vec<2>>& chain, std::size_t k, double x) {
+    struct Line {
+      double x0, y0, slope;
+      double at(double x) const { return y0 + (x - x0) * slope; }
+    };
+    auto line_of = [](const std::vector<Vec<2>>& chain, std::size_t k) {
       const Vec<2>& p = chain[k];
       const Vec<2>& q = chain[k + 1];
       const double dx = q[0] - p[0];
-      if (!(dx > 0)) return 0.5 * (p[1] + q[1]);
-      return p[1] + (x - p[0]) * (q[1] - p[1]) / dx;
+      if (!(dx > 0)) return Line{p[0], 0.5 * (p[1] + q[1]), 0.0};
+      return Line{p[0], p[1], (q[1] - p[1]) / dx};
     };
+    Line ll = line_of(lower, 0), lu = line_of(upper, 0);
     long c = grid.cell_of(0, xs);
     double xa = xs;
+    constexpr double third = 1.0 / 3;
     while (xa < xe) {
-      while (il + 2 < lower.size() && lower[il + 1][0] <= xa) ++il;
-      while (iu + 2 < upper.size() && upper[iu + 1][0] <= xa) ++iu;
+      if (il + 2 < lower.size() && lower[il + 1][0] <= xa) {
+        while (il + 2 < lower.size() && lower[il + 1][0] <= xa) ++il;
+        ll = line_of(lower, il);
+      }
+      if (iu + 2 < upper.size() && upper[iu + 1][0] <= xa) {
+        while (iu + 2 < upper.size() && upper[iu + 1][0] <= xa) ++iu;
+        lu = line_of(upper, iu);
+      }
       while (grid.line(0, c + 1) <= xa) ++c;
       while (grid.line(0, c) > xa) --c;
       const double xb = std::min({xe, lower[il + 1][0], upper[iu + 1][0], grid.line(0, c + 1)});
       if (!(xb > xa)) break;  // cannot happen: both chains end at x = xmax >= xe
       const double rho = grid.image.band_value(b, c, grid.periodic);
       if (rho != 0) {
-        const double xm = 0.5 * (xa + xb), h = xb - xa;
+        // Simpson on [xa, xb], exact for the cubics; l and u are linear, so
+        // their midpoint values are the means of the end values.
+        const double la = ll.at(xa), lb = ll.at(xb), ua = lu.at(xa), ub = lu.at(xb);
+        const double xs3[3] = {xa, 0.5 * (xa + xb), xb}, ls[3] = {la, 0.5 * (la + lb), lb},
+                     us[3] = {ua, 0.5 * (ua + ub), ub}, ws[3] = {1, 4, 1};
         double fm = 0, fx = 0, fy = 0, fr = 0;
-        const double xs3[3] = {xa, xm, xb}, ws[3] = {1, 4, 1};
-        for (int s = 0; s < 3; ++s) {
-          const double x = xs3[s];
-          const double l = value_on(lower, il, x), u = value_on(upper, iu, x);
-          const double d = u - l;
-          fm += ws[s] * d;
-          fx += ws[s] * x * d;
-          fy += ws[s] * 0.5 * (u * u - l * l);
-          fr += ws[s] * (x * x * d + (u * u * u - l * l * l) / 3);
+        for (int k = 0; k < 3; ++k) {
+          const double x = xs3[k], l = ls[k], u = us[k], d = u - l;
+          fm += ws[k] * d;
+          fx += ws[k] * x * d;
+          fy += ws[k] * (u * u - l * l);
+          fr += ws[k] * (x * x * d + (u * u * u - l * l * l) * third);
         }
-        const double k = rho * h / 6;  // Simpson, exact for cubics
+        const double k = rho * (xb - xa) / 6;
         out.mass += k * fm;
-        out.moment += k * Vec<2>(fx, fy);
+        out.moment += k * Vec<2>(fx, 0.5 * fy);
         out.second += k * fr;
       }
       xa = xb;

@@ -65,6 +65,9 @@ struct BlueNoiseResult {
   int rounds = 0;
   int position_steps = 0;
   int capacity_iterations = 0;
+  int factorizations = 0;          ///< Cholesky factorizations of the capacity solves
+  int cg_iterations = 0;           ///< their conjugate-gradient iterations
+  double seconds_capacity = 0;     ///< time in capacity solves (the rest: position steps, regularity)
   std::vector<Index> aliased_per_round;
   double max_relative_error = 0;   ///< max_i |V_i^ρ - m| / m at the end
   bool converged = false;          ///< gradient criterion met in the last round
@@ -102,6 +105,9 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
     result.rounds = round + 1;
     result.position_steps += cr.iterations;
     result.capacity_iterations += cr.capacity_iterations;
+    result.factorizations += cr.factorizations;
+    result.cg_iterations += cr.cg_iterations;
+    result.seconds_capacity += cr.seconds_capacity;
     result.converged = cr.converged;
     result.message = cr.message;
     // Regularity detection (3.4.6) on the local transport costs T_i.
@@ -151,6 +157,9 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   const std::vector<double> targets(n, m);
   const auto fr = solve_capacities(pd, std::span<const double>(targets), density, fin);
   result.capacity_iterations += fr.iterations;
+  result.factorizations += fr.factorizations;
+  result.cg_iterations += fr.cg_iterations;
+  result.seconds_capacity += fr.seconds_total;
   result.max_relative_error = fr.max_relative_error;
   result.points.assign(pd.sites().begin(), pd.sites().end());
   result.weights.assign(pd.weights().begin(), pd.weights().end());

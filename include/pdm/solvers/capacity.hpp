@@ -111,19 +111,29 @@ void laplacian_components(const C& c, const std::vector<typename C::Scalar>& fac
 
 }  // namespace detail
 
+/// What a sequence of capacity solves on one complex carries from one solve to
+/// the next (Algorithm 1 solves once per position step).
+template <int D, class Scalar = double>
+struct CapacityState {
+  /// On entry, unless empty (size() == 0) or options.start_from_zero, the
+  /// measures of the complex's current state (saves measuring it again); on
+  /// return, those of the solution. Every trial computes measures.parts (at
+  /// least capacity_parts), so a caller that needs the moments afterwards asks
+  /// for them here and gets them without another pass.
+  DensityMeasures<D, Scalar> measures;
+  /// The last Cholesky factor: the next solve starts with conjugate gradients
+  /// preconditioned by it (SpdSolver::solve_near).
+  SpdSolver<Scalar> linear;
+};
+
 /// Solves for the weights of `c` that give cell i the mass targets[i] under
 /// `density`; leaves c updated at the solution. Targets must be positive and
-/// sum to |Ω|^ρ (relative tolerance options.target_tolerance).
-///
-/// `measures`: on entry, unless empty or options.start_from_zero, the measures
-/// of c's current state under `density` (saves measuring it again); on return,
-/// those of the solution. Every trial computes measures.parts (at least
-/// capacity_parts), so a caller that needs the moments afterwards (Lloyd,
-/// Algorithm 1) asks for them here and gets them without another pass.
+/// sum to |Ω|^ρ (relative tolerance options.target_tolerance). `state` carries
+/// measures and the linear solver's factor between solves (CapacityState).
 template <MutableComplex C, class Rho = Uniform>
   requires DensityFor<Rho, C>
 CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> targets, const Rho& density,
-                                const CapacityOptions& options, DensityMeasures<C::dimension, typename C::Scalar>& measures) {
+                                const CapacityOptions& options, CapacityState<C::dimension, typename C::Scalar>& state) {
   using Scalar = typename C::Scalar;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   constexpr bool uniform = std::is_same_v<Rho, Uniform>;
@@ -158,7 +168,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     result.seconds_update += watch.lap();
     return true;
   };
-  const MeasureParts parts = normalized(measures.parts | capacity_parts);
+  const MeasureParts parts = normalized(state.measures.parts | capacity_parts);
   auto measure_now = [&]() {
     watch.lap();
     auto mm = measure(c, density, parts);
@@ -167,7 +177,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   };
   if (options.start_from_zero && !update(w))
     throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
-  auto& m = measures;
+  auto& m = state.measures;
   if (options.start_from_zero || m.size() != n || !has(m.parts, capacity_parts)) m = measure_now();
 
   const Scalar total_mass = m.total_mass();
@@ -193,7 +203,9 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     for (std::size_t k = 0; k < facets.size(); ++k) area[k] = facets[k].area;
   };
 
-  SpdSolver<Scalar> solver;
+  SpdSolver<Scalar>& solver = state.linear;
+  const int analyses0 = solver.analyses(), factorizations0 = solver.factorizations(),
+            cg_iterations0 = solver.cg_iterations();
   std::vector<Index> root;
   auto max_error = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {
     Scalar e = 0;
@@ -270,9 +282,12 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       }
       result.seconds_assembly += watch.lap();
       // Nearby systems: CG preconditioned by the last factor, or a new one.
+      // Inexact Newton: a linear residual of 1% of the capacity tolerance
+      // (between 1e-10 and 1e-4) costs no Newton steps.
       Vector dw;
       const int factorizations = solver.factorizations();
-      const bool solved = solver.solve_near(h, rhs, dw, Scalar(1e-10));
+      const Scalar forcing = std::clamp(Scalar(1e-2) * tol, Scalar(1e-10), Scalar(1e-4));
+      const bool solved = solver.solve_near(h, rhs, dw, forcing);
       (solver.factorizations() > factorizations ? result.seconds_factorization : result.seconds_solve) += watch.lap();
       if (!solved) return Outcome::stalled;
       // Kitagawa-Mérigot-Thibert damping.
@@ -308,9 +323,9 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   auto finish = [&](bool ok, std::string message) {
     result.converged = ok;
     result.max_relative_error = double(max_error(m.mass, target));
-    result.symbolic_analyses = solver.analyses();
-    result.factorizations = solver.factorizations();
-    result.cg_iterations = solver.cg_iterations();
+    result.symbolic_analyses = solver.analyses() - analyses0;
+    result.factorizations = solver.factorizations() - factorizations0;
+    result.cg_iterations = solver.cg_iterations() - cg_iterations0;
     result.message = std::move(message);
     if (!ok) {
       result.message += "; error history:";
@@ -378,13 +393,13 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   }
 }
 
-/// The same, measuring the current state first.
+/// The same from a fresh state (measures the current state first).
 template <MutableComplex C, class Rho = Uniform>
   requires DensityFor<Rho, C>
 CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> targets, const Rho& density = {},
                                 const CapacityOptions& options = {}) {
-  DensityMeasures<C::dimension, typename C::Scalar> measures;
-  return solve_capacities(c, targets, density, options, measures);
+  CapacityState<C::dimension, typename C::Scalar> state;
+  return solve_capacities(c, targets, density, options, state);
 }
 
 /// Convenience: equal targets |Ω|^ρ / n for every cell.

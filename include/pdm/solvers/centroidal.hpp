@@ -48,6 +48,8 @@ struct CentroidalResult {
   bool converged = false;
   int iterations = 0;                    ///< position steps taken
   int capacity_iterations = 0;           ///< Newton steps of all capacity solves
+  int factorizations = 0;                ///< their Cholesky factorizations (the rest: conjugate gradients)
+  int cg_iterations = 0;                 ///< their conjugate-gradient iterations
   std::vector<double> energy_history;    ///< F^ρ before each step, and at the end
   std::vector<double> gradient_history;  ///< ‖∇_q F^ρ‖ / (√n m h), same points
   double seconds_total = 0, seconds_capacity = 0;
@@ -64,15 +66,17 @@ bool place_sites(const C& c, Points& q) {
     return std::visit(
         [&](const auto& d) {
           using Dom = std::decay_t<decltype(d)>;
-          for (auto& p : q) {
-            if (!is_finite(p)) return false;
-            if constexpr (Dom::is_periodic) {
+          if constexpr (Dom::is_periodic) {
+            for (auto& p : q) {
+              if (!is_finite(p)) return false;
               p = d.wrap(p);
-            } else {
-              if (!d.contains(p)) return false;
-              if constexpr (requires { d.halfspaces(); })
-                for (const auto& h : d.halfspaces())
-                  if (!(h.signed_distance(p) < 0)) return false;
+            }
+          } else {
+            const auto planes = d.halfspaces();
+            for (const auto& p : q) {
+              if (!is_finite(p) || !d.contains(p)) return false;
+              for (const auto& h : planes)
+                if (!(h.signed_distance(p) < 0)) return false;
             }
           }
           return true;
@@ -144,17 +148,23 @@ CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptio
   Scalar beta = beta_lloyd;
   bool lloyd_phase = options.method == CentroidalMethod::schedule;
   bool measured = true;  // m holds the measures of the current state
+  CapacityState<D, Scalar> capacity;  // keeps the last factor between the capacity solves
   for (;;) {
     if (options.enforce_capacities) {
       // m: the measures of the current state (after a Lloyd move: none yet);
       // on return those of the solution, with the moments the next step needs.
       detail::Stopwatch cap;
-      if (!measured) {
-        m = DensityMeasures<D, Scalar>{};
-        m.parts = parts;
+      if (measured) {
+        capacity.measures = std::move(m);
+      } else {
+        capacity.measures = DensityMeasures<D, Scalar>{};
+        capacity.measures.parts = parts;
       }
-      const auto r = solve_capacities(c, tspan, density, options.capacity, m);
+      const auto r = solve_capacities(c, tspan, density, options.capacity, capacity);
+      m = std::move(capacity.measures);
       result.capacity_iterations += r.iterations;
+      result.factorizations += r.factorizations;
+      result.cg_iterations += r.cg_iterations;
       result.seconds_capacity += cap.lap();
     }
     measured = true;

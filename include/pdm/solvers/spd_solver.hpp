@@ -1,6 +1,6 @@
 #pragma once
 // Sparse symmetric positive definite solves for the Newton systems (2.22,
-// 2.25): CHOLMOD's supernodal Cholesky through Eigen's CholmodSupport when
+// 2.25): CHOLMOD's Cholesky through Eigen's CholmodSupport when
 // pdm::cholmod is linked (PDM_HAVE_CHOLMOD), Eigen's SimplicialLDLT otherwise
 // (or for a Scalar other than double). The symbolic analysis (fill-reducing
 // ordering) is reused while the sparsity pattern does not change.
@@ -34,7 +34,7 @@ class SpdSolver {
   /// Name of the backend, for logs and benchmark notes.
   static const char* backend() {
 #ifdef PDM_HAVE_CHOLMOD
-    if constexpr (std::is_same_v<Scalar, double>) return "CHOLMOD supernodal LLT";
+    if constexpr (std::is_same_v<Scalar, double>) return "CHOLMOD LLT (simplicial or supernodal)";
 #endif
     return "Eigen SimplicialLDLT";
   }
@@ -78,6 +78,13 @@ class SpdSolver {
   /// Conjugate-gradient iterations done by solve_near, in all.
   int cg_iterations() const { return cg_iterations_; }
   bool ok() const { return ok_; }
+  /// Whether the current factor is supernodal (CHOLMOD decides per pattern).
+  bool supernodal() const {
+#ifdef PDM_HAVE_CHOLMOD
+    if constexpr (std::is_same_v<Scalar, double>) return ok_ && impl_.is_supernodal();
+#endif
+    return false;
+  }
   /// Number of symbolic analyses performed (pattern changes).
   int analyses() const { return analyses_; }
 
@@ -104,8 +111,19 @@ class SpdSolver {
     return r.norm() <= target;
   }
 #ifdef PDM_HAVE_CHOLMOD
-  struct Cholmod : Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower> {
-    Cholmod() { this->cholmod().print = 0; }  // failures are reported through info()
+  // LL^T, simplicial or supernodal as CHOLMOD's analysis decides from
+  // flops / nnz(L) >= supernodal_switch. CHOLMOD's default switch, 40, takes
+  // the supernodal path from ~10^4 sites of a 2D diagram, where on this
+  // library's Laplacians the simplicial factorization is still 2-3x faster;
+  // they break even near 200 (~3·10^5 2D sites; docs/benchmarks.md).
+  struct Cholmod : Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
+    Cholmod() {
+      this->setMode(Eigen::CholmodSimplicialLLt);
+      this->cholmod().supernodal = CHOLMOD_AUTO;
+      this->cholmod().supernodal_switch = 200;
+      this->cholmod().print = 0;  // failures are reported through info()
+    }
+    bool is_supernodal() const { return this->m_cholmodFactor && this->m_cholmodFactor->is_super; }
   };
   using Impl = std::conditional_t<std::is_same_v<Scalar, double>, Cholmod, Eigen::SimplicialLDLT<Matrix, Eigen::Lower>>;
 #else
