@@ -34,18 +34,19 @@ concept SimplicialCells = EmbeddedComplex<C> && requires(const C& c, Index i) {
 };
 
 template <class C>
-concept PolygonalCells = SimplicialCells<C> && (C::dimension == 2) && requires(const C& c, Index i, std::vector<Vec<2, typename C::Scalar>>& poly,
-                                                                    std::vector<Index>& labels) {
+concept PolygonalCells = SimplicialCells<C> && (C::dimension == 2) &&
+                         requires(const C& c, Index i, std::vector<Vec<2, typename C::Scalar>>& poly,
+                                  std::vector<Index>& labels) {
   c.cell_polygon(i, poly, labels);
 };
 
 namespace detail {
+struct NoScratch {};
 /// Calls f(i, scratch) for every cell i of c, in parallel (chunks of `grain`
 /// cells), in c.spatial_order() when the complex has one; `scratch` is one
 /// Scratch per thread, reused across its cells (no allocation per cell once
 /// warmed up). f must only write what belongs to cell i, so the results do not
 /// depend on the order or the thread count.
-struct NoScratch {};
 template <class Scratch = NoScratch, Complex C, class F>
 void for_each_cell(const C& c, Index grain, F&& f) {
   tbb::enumerable_thread_specific<Scratch> scratch;
