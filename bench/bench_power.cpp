@@ -6,7 +6,10 @@
 //   pdm_PowerDiagram  pdm's full clipped diagram with all measures (V_i, b_i,
 //                     second moments, A_ij, b_ij, l_ij, boundary parts), built
 //                     from scratch (constructor, site validation included);
-//   pdm_update        set_weights + update() on an existing diagram;
+//   pdm_update        set_weights + update() on an existing diagram (weights
+//                     halved and doubled: a rebuild);
+//   pdm_reweight_2D   small weight steps (Newton) on well-spaced sites: the
+//                     repair by flips against the rebuild;
 //   voro_container_poly  voro++ radical tessellation: volume, centroid, face
 //                     areas and neighbours of every cell (voronoicell_neighbor).
 // Sites: uniform in [0,1]^D. Weights: uniform in [0, 0.1 h^2], h = n^(-1/D)
@@ -201,6 +204,41 @@ void pdm_update(benchmark::State& state) {
   set_counters(state, pd);
 }
 
+/// Newton-like weight steps in 2D: well-spaced sites (a jittered grid, as in
+/// sampling and capacity problems) whose weights move by ~1e-2 h^2 per update.
+/// `repair` 1: set_weights + update (the flips of repair_triangulation);
+/// 0: the same diagram rebuilt (set_sites first). Counter "repaired": the
+/// fraction of updates that were repairs.
+void pdm_reweight_2D(benchmark::State& state) {
+  const long side = std::lround(std::sqrt(double(state.range(0))));
+  const bool repair = state.range(1) != 0;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(2)));
+  std::mt19937_64 gen(777);
+  std::uniform_real_distribution<double> u(0.25, 0.75);
+  pdm::PointList<2> q;
+  const double h = 1.0 / double(side);
+  for (long a = 0; a < side; ++a)
+    for (long b = 0; b < side; ++b) q.push_back(pdm::Vec<2>((double(a) + u(gen)) * h, (double(b) + u(gen)) * h));
+  const pdm::Index n = pdm::Index(q.size());
+  std::uniform_real_distribution<double> step(-1e-2 * h * h, 1e-2 * h * h);
+  std::vector<double> w(q.size(), 0.0), dw(q.size());
+  for (auto& x : dw) x = step(gen);
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), q, w);
+  int sign = 1;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] += sign * dw[i];  // alternate: every update changes
+    sign = -sign;
+    const auto t0 = Clock::now();
+    if (!repair) pd.set_sites(q);
+    pd.set_weights(w);
+    pd.update();
+    state.SetIterationTime(seconds_since(t0));
+  }
+  check_total_volume(pd);
+  state.counters["repaired"] = double(pd.repaired_updates()) / double(state.iterations());
+  state.counters["sites/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 #ifdef PDM_BENCH_HAVE_VORO
 // ------------------------------------------------------------ voro++
 struct VoroTotals {
@@ -299,6 +337,11 @@ BENCHMARK(pdm_PowerDiagram<3>)->Apply(two);
 BENCHMARK(voro_container_poly)->Apply(one);
 #endif
 BENCHMARK(pdm_update<2>)->Args({100000, 1})->Args({100000, 2})->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK(pdm_reweight_2D)
+    ->ArgsProduct({{10000, 100000, 1000000}, {0, 1}, {1}})
+    ->Args({1000000, 1, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
 BENCHMARK(pdm_update<3>)->Args({100000, 1})->Args({100000, 2})->Unit(benchmark::kMillisecond)->UseManualTime();
 
 BENCHMARK_MAIN();

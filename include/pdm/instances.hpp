@@ -29,6 +29,8 @@
   KEYWORD template CapacityResult solve_capacities(PowerDiagram<D>&, std::span<const double>, const Uniform&, \
                                                    const CapacityOptions&, CapacityState<D>&);                \
   KEYWORD template CentroidalResult centroidal(PowerDiagram<D>&, const Uniform&, const CentroidalOptions&);   \
+  KEYWORD template CentroidalResult centroidal(PowerDiagram<D>&, const Uniform&, const CentroidalOptions&,    \
+                                               CapacityState<D>&);                                            \
   KEYWORD template BlueNoiseResult<D> blue_noise(PowerDiagram<D>&, const Uniform&, const BlueNoiseOptions&);  \
   }
 
@@ -42,6 +44,8 @@
                                                    CapacityState<2>&);                                     \
   KEYWORD template CentroidalResult centroidal(PowerDiagram<2>&, const ImageDensity&,                      \
                                                const CentroidalOptions&);                                  \
+  KEYWORD template CentroidalResult centroidal(PowerDiagram<2>&, const ImageDensity&,                      \
+                                               const CentroidalOptions&, CapacityState<2>&);               \
   KEYWORD template BlueNoiseResult<2> blue_noise(PowerDiagram<2>&, const ImageDensity&,                    \
                                                  const BlueNoiseOptions&);                                 \
   }

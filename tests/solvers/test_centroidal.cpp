@@ -136,6 +136,39 @@ TEST(Centroidal, AlternatingWithCapacitiesGivesCapacityConstrainedCentroidalDiag
   EXPECT_LT(rms, 0.01 / std::sqrt(150.0));  // RMS |q_i - b_i^ρ| well below the spacing
 }
 
+TEST(Centroidal, CarriesTheCapacityStateInAndOut) {
+  const auto image = smooth_image(64);
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(300, 16));
+  pdm::CentroidalOptions opt;
+  opt.method = pdm::CentroidalMethod::schedule;
+  opt.enforce_capacities = true;
+  opt.gradient_tolerance = 0.02;
+  opt.max_iterations = 500;
+  opt.capacity.tolerance = 1e-4;
+  pdm::CapacityState<2> state;
+  const auto r = pdm::centroidal(pd, image, opt, state);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_GE(r.factorizations, 1);
+  // On return the state holds the measures of the final diagram, bit for bit.
+  const auto fresh = pdm::measure(pd, image, pdm::MeasureParts::standard);
+  ASSERT_EQ(state.measures.size(), fresh.size());
+  ASSERT_TRUE(state.measures.parts == fresh.parts);
+  int mismatches = 0;
+  for (Index i = 0; i < pd.size(); ++i)
+    mismatches += state.measures.mass[i] != fresh.mass[i] || state.measures.centroid[i] != fresh.centroid[i] ||
+                  state.measures.second_moment[i] != fresh.second_moment[i];
+  EXPECT_EQ(mismatches, 0);
+  // ... and the last factor, which the next solve tries first (conjugate
+  // gradients before any factorization).
+  ASSERT_TRUE(state.linear.ok());
+  const std::vector<double> targets(300, image.total_mass() / 300);
+  const auto tight = pdm::solve_capacities(pd, std::span<const double>(targets), image, {}, state);
+  ASSERT_TRUE(tight.converged);
+  EXPECT_GT(tight.cg_iterations, 0) << "a fresh state factorizes at once";
+  const auto m = pdm::measure(pd, image, pdm::capacity_parts);
+  for (Index i = 0; i < pd.size(); ++i) EXPECT_LE(std::abs(m.mass[i] - targets[i]) / targets[i], 1e-10);
+}
+
 TEST(Centroidal, RejectsBadTargets) {
   pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(20, 15));
   pdm::CentroidalOptions opt;

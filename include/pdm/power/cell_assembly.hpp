@@ -16,7 +16,7 @@
 // every piece is positively oriented for a regular triangulation; the signed
 // sums are exact for any orientation (hidden-weight cells, sites outside their
 // cell). The summation follows the order of the simplices given, which the
-// caller makes canonical (TriangulationCells sorts them).
+// caller keeps independent of the thread count (see TriangulationCells).
 #include <algorithm>
 #include <array>
 #include <span>

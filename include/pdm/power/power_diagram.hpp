@@ -12,11 +12,14 @@
 //     into V_i ∩ Ω exactly. For a periodic box, translated copies play that
 //     role (added until they provably cover every cell, whatever the weights);
 //  3. the measures, by the flag decomposition of core/flag_measures.hpp, one
-//     independent task per site (TBB), in a canonical order, so results are
-//     bitwise independent of the number of threads.
+//     independent task per site (TBB), in an order that the input fixes, so
+//     results are bitwise independent of the number of threads.
+// In 2D, new weights alone (set_weights + update) repair the last
+// triangulation by edge flips instead of rebuilding it (repair_triangulation).
 // Internally the sites are numbered in Morton (Z-curve) order, so that the
 // cells around nearby sites are nearby in memory; every public index is the
 // caller's.
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -101,10 +104,19 @@ class PowerDiagram {
     validate_sites(q);
     sort_spatially(q);
     sites_.assign(q.begin(), q.end());
+    sites_changed_ = true;
     if (weights_.size() != sites_.size()) weights_.assign(sites_.size(), Scalar(0));
   }
-  /// Recomputes the diagram and all measures for the current sites and weights.
+  /// Recomputes the diagram and all measures for the current sites and
+  /// weights. In 2D, after set_weights alone, the last triangulation is first
+  /// repaired by edge flips (detail::flip_to_regular), which is several times
+  /// faster than a rebuild when the weights moved little (Newton steps); it
+  /// falls back on the rebuild whenever flips cannot do it alone. Both give
+  /// the same diagram.
   void update();
+  /// How many update() calls repaired the last triangulation instead of
+  /// rebuilding it (for benchmarks and tests).
+  std::size_t repaired_updates() const { return repaired_updates_; }
 
   /// Visits the signed orthoschemes whose sum is cell i (before non-convex
   /// clipping): visit(const Flag<D, D>&); flag.neighbour >= size() marks a ghost
@@ -155,10 +167,7 @@ class PowerDiagram {
   // ------------------------------------------------------------- validation
   void validate_sites(std::span<const Point> q) const {
     if (q.empty()) throw invalid_input("PowerDiagram: no sites");
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      if (!is_finite(q[i])) throw invalid_input("PowerDiagram: site " + std::to_string(i) + " has a non-finite coordinate");
-      std::visit([&](const auto& d) { check_inside(d, q[i], i); }, domain_);
-    }
+    std::visit([&](const auto& d) { check_inside(d, q); }, domain_);
   }
   /// order_: the sites in Morton order of their coordinates in the bounding
   /// box (ties by index), which also brings coinciding sites together.
@@ -197,16 +206,18 @@ class PowerDiagram {
     }
   }
   template <class Dom>
-  static void check_inside(const Dom& d, const Point& x, std::size_t i) {
-    if constexpr (Dom::is_periodic) {
+  static void check_inside(const Dom& d, std::span<const Point> q) {
+    std::vector<HalfSpace<D, Scalar>> planes;  // the mirrors' hyperplanes (convex clipping)
+    if constexpr (!Dom::is_periodic) planes = d.halfspaces();
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const Point& x = q[i];
+      if (!is_finite(x)) throw invalid_input("PowerDiagram: site " + std::to_string(i) + " has a non-finite coordinate");
       if (!d.contains(x))
         throw invalid_input("PowerDiagram: site " + std::to_string(i) + " at " + to_string(x) +
-                            " is outside the periodic box [lower, lower + period)");
-    } else {
-      if (!d.contains(x))
-        throw invalid_input("PowerDiagram: site " + std::to_string(i) + " at " + to_string(x) + " is outside the domain");
+                            (Dom::is_periodic ? " is outside the periodic box [lower, lower + period)"
+                                              : " is outside the domain"));
       // A site on a bounding hyperplane coincides with its own mirror image.
-      for (const auto& h : d.halfspaces())
+      for (const auto& h : planes)
         if (!(h.signed_distance(x) < 0))
           throw invalid_input("PowerDiagram: site " + std::to_string(i) + " at " + to_string(x) +
                               " lies on the boundary of the domain; sites must be strictly inside");
@@ -225,10 +236,11 @@ class PowerDiagram {
     points_.resize(n);
     point_weights_.resize(n);
     origin_.resize(n);
+    source_.resize(n);
     for (Index k = 0; k < n; ++k) {
       points_[k] = sites_[order_[k]];
       point_weights_[k] = weights_[order_[k]];
-      origin_[k] = k;
+      origin_[k] = source_[k] = k;
     }
     rt_.clear();
     rt_.insert(std::span<const Point>(points_), std::span<const Scalar>(point_weights_), 0, parallel());
@@ -237,16 +249,65 @@ class PowerDiagram {
     build_incidence();
   }
 
-  void add_ghost(const Point& p, Scalar w, Index origin) {
+  /// A ghost copying the weight of internal site `source`; origin: see origin_.
+  void add_ghost(const Point& p, Index source, Index origin) {
     points_.push_back(p);
-    point_weights_.push_back(w);
+    point_weights_.push_back(point_weights_[source]);
     origin_.push_back(origin);
+    source_.push_back(source);
   }
   void insert_ghosts_from(Index first) {
     const Index total = Index(points_.size());
     rt_.insert(std::span<const Point>(points_).subspan(first), std::span<const Scalar>(point_weights_).subspan(first),
                first, parallel());
-    rt_.extract(cells_, total, size());  // cells of ghosts only are never used
+    // Cells of ghosts only are never measured; 2D keeps them for repair_triangulation.
+    rt_.extract(cells_, total, D == 2 ? detail::keep_all : size());
+  }
+
+  /// 2D, new weights only: the last triangulation, with the ghosts' weights
+  /// updated, flipped to regularity. False (then the caller rebuilds) when a
+  /// point was hidden (it might have to appear), when flips alone cannot do it,
+  /// or when the ghosts no longer clip every cell to the domain.
+  bool repair_triangulation() {
+    if constexpr (D != 2) {
+      return false;
+    } else {
+      if (cells_.dimension != 2 || cells_.adjacent.empty()) return false;
+      for (char present : cells_.present)
+        if (!present) return false;
+      for (Index k = 0; k < size(); ++k) point_weights_[k] = weights_[order_[k]];
+      for (std::size_t g = std::size_t(size()); g < points_.size(); ++g) point_weights_[g] = point_weights_[source_[g]];
+      if (!detail::flip_to_regular(cells_, points_, point_weights_)) return false;
+      build_incidence();
+      return std::visit([&](const auto& d) { return ghosts_still_clip(d); }, domain_);
+    }
+  }
+  /// Convex domains: every real cell lies in Ω, i.e. the circumcenters of the
+  /// triangles around real sites are not beyond any bounding hyperplane (see
+  /// add_ghosts: inside Ω the mirrors never take anything from a site).
+  template <class Dom>
+    requires(!Dom::is_periodic)
+  bool ghosts_still_clip(const Dom& d) const {
+    const Index n = size();
+    const auto planes = d.halfspaces();
+    const Scalar tol = Scalar(1e-12) * (d.upper() - d.lower()).norm();
+    std::atomic<bool> inside = true;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.cells.size(), 1024), [&](const auto& r) {
+      for (std::size_t c = r.begin(); c != r.end() && inside.load(std::memory_order_relaxed); ++c) {
+        const auto& cell = cells_.cells[c];
+        if (!detail::has_vertex_below(cell, n)) continue;
+        const Point x = weighted_circumcenter<D, D, Scalar>(cell, points_, point_weights_);
+        for (const auto& h : planes)
+          if (h.signed_distance(x) > tol) inside.store(false, std::memory_order_relaxed);
+      }
+    });
+    return inside.load();
+  }
+  template <class Dom>
+    requires(Dom::is_periodic)
+  bool ghosts_still_clip(const Dom& d) const {
+    const Scalar w_max = *std::max_element(weights_.begin(), weights_.end());
+    return periodic_copies_cover(d.lower(), d.upper(), periodic_margin_, w_max);
   }
 
   /// Convex domains: mirrors across the hyperplanes each cell crosses.
@@ -255,9 +316,13 @@ class PowerDiagram {
   void add_ghosts(const Dom& d) {
     const Index n = size();
     const auto planes = d.halfspaces();
-    const Scalar tol = Scalar(1e-12) * (d.upper() - d.lower()).norm();
-    // crossed_[i * words + p / 64] bit p: a vertex of cell i lies on or beyond
-    // plane p. One circumcenter per simplex, or'ed into its real vertices.
+    // crossed_[i * words + p / 64] bit p: a vertex of cell i lies on, beyond or
+    // within `reach` of plane p. One circumcenter per simplex, or'ed into its
+    // real vertices. The slack of a tenth of the mean spacing h costs a few
+    // more mirrors and lets repair_triangulation keep them while the weights
+    // move the cells a little.
+    const Scalar h = std::pow(Scalar(d.volume()) / Scalar(n), Scalar(1) / D);
+    const Scalar reach = Scalar(1e-12) * (d.upper() - d.lower()).norm() + Scalar(0.1) * h;
     const std::size_t words = (planes.size() + 63) / 64;
     crossed_.assign(std::size_t(n) * words, 0);
     if (cells_.dimension == D)
@@ -268,7 +333,7 @@ class PowerDiagram {
           const Point x = weighted_circumcenter<D, D, Scalar>(cell, points_, point_weights_);
           std::fill(mask.begin(), mask.end(), 0);
           for (std::size_t p = 0; p < planes.size(); ++p)
-            if (planes[p].signed_distance(x) > -tol) mask[p / 64] |= std::uint64_t(1) << (p % 64);
+            if (planes[p].signed_distance(x) > -reach) mask[p / 64] |= std::uint64_t(1) << (p % 64);
           for (Index v : cell)
             for (std::size_t w = 0; w < words; ++w)
               if (mask[w]) std::atomic_ref<std::uint64_t>(crossed_[std::size_t(v) * words + w]).fetch_or(mask[w]);
@@ -279,7 +344,7 @@ class PowerDiagram {
       const bool all = cells_.on_hull[i] || cells_.dimension < D;
       for (std::size_t p = 0; p < planes.size(); ++p)
         if (all || (crossed_[std::size_t(i) * words + p / 64] >> (p % 64) & 1))
-          add_ghost(planes[p].reflect(points_[i]), point_weights_[i], -1);
+          add_ghost(planes[p].reflect(points_[i]), i, -1);
     }
     insert_ghosts_from(n);
   }
@@ -323,7 +388,7 @@ class PowerDiagram {
             // added_margin. The first round adds every copy, also those on an
             // upper face (the sites themselves lie in [lo, hi)).
             const bool inserted = added_margin > 0 && dist_out(added_margin) >= 0;
-            if (dist_out(margin) >= 0 && !inserted) add_ghost(y, point_weights_[i], i);
+            if (dist_out(margin) >= 0 && !inserted) add_ghost(y, i, i);
           }
         int k = 0;
         while (k < D && ++z[k] > reach) z[k++] = -reach;
@@ -331,6 +396,7 @@ class PowerDiagram {
       }
       added_margin = margin;
       insert_ghosts_from(first);
+      periodic_margin_ = margin;
       if (periodic_copies_cover(lo, hi, margin, w_max)) return;
       if (margin >= max_margin)
         throw numerical_error("PowerDiagram: periodic copies within twice the period do not cover every cell; "
@@ -358,7 +424,7 @@ class PowerDiagram {
     return covered.load();
   }
 
-  /// vertex -> incident cells, for the real sites, each list in canonical order.
+  /// vertex -> incident cells, for the real sites, each list in the cells' order.
   void build_incidence() {
     const Index n = size();
     incidence_begin_.assign(n + 1, 0);
@@ -371,22 +437,12 @@ class PowerDiagram {
     for (Index c = 0; c < Index(cells_.cells.size()); ++c)
       for (Index v : cells_.cells[c])
         if (v < n) incidence_[fill[v]++] = c;
-    // Each list is in the cells' canonical (lexicographic) order.
   }
 
   // --------------------------------------------------------------- measures
   void compute_measures() {
     const Index n = size();
-    const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
-    volume_.assign(n, 0);
-    second_moment_.assign(n, 0);
-    boundary_area_.assign(n, 0);
-    hidden_.assign(n, 0);
-    neighbour_count_.assign(n, 0);
-    centroid_.assign(n, Point::Constant(nan));
-    boundary_centroid_.assign(n, Point::Constant(nan));
-    boundary_normal_.assign(n, Point::Zero());
-
+    cell_measures_.resize(n);
     if constexpr (D == 2 || D == 3) {  // c_σ once per simplex, for the fast 2D/3D assembly
       centers_.resize(cells_.cells.size());
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.cells.size(), 4096), [&](const auto& r) {
@@ -398,8 +454,9 @@ class PowerDiagram {
     const Index chunks = (n + grain - 1) / grain;
     auto& chunk_facets = chunk_facets_;  // kept: rebuilds reuse the storage
     chunk_facets.resize(chunks);
+    tbb::enumerable_thread_specific<MeasureScratch> scratches;  // per thread: no allocation per chunk
     tbb::parallel_for(Index(0), chunks, [&](Index chunk) {
-      MeasureScratch scratch;
+      MeasureScratch& scratch = scratches.local();
       auto& out = chunk_facets[chunk];
       out.clear();
       for (Index i = chunk * grain; i < std::min(n, (chunk + 1) * grain); ++i) measure_cell(i, scratch, out);
@@ -414,39 +471,51 @@ class PowerDiagram {
     std::visit([&](const auto& d) { clip_to_domain(d); }, domain_);
   }
 
-  /// Per-site results from internal to the caller's order: a gather per array
-  /// (sequential writes), cheaper than scattering from measure_cell.
+  /// The measures of one cell, in the internal order: measure_cell writes one
+  /// record per site sequentially, publish_measures gathers them.
+  struct CellMeasures {
+    Scalar volume = 0, second_moment = 0, boundary_area = 0;
+    Point centroid = Point::Constant(std::numeric_limits<Scalar>::quiet_NaN());  // NaN: hidden
+    Point boundary_centroid = Point::Constant(std::numeric_limits<Scalar>::quiet_NaN());  // NaN: off ∂Ω
+    Point boundary_normal = Point::Zero();
+    Index neighbours = 0;
+    bool hidden = true;
+  };
+  /// Per-site results from internal to the caller's order: one gather of a
+  /// record per site (sequential writes).
   void publish_measures() {
-    auto publish = [&](auto& values) {
-      std::remove_reference_t<decltype(values)> out(values.size());
-      tbb::parallel_for(tbb::blocked_range<Index>(0, size(), 4096), [&](const auto& r) {
-        for (Index i = r.begin(); i != r.end(); ++i) out[i] = values[rank_[i]];
-      });
-      values.swap(out);
-    };
-    publish(volume_);
-    publish(second_moment_);
-    publish(boundary_area_);
-    publish(centroid_);
-    publish(boundary_centroid_);
-    publish(boundary_normal_);
-    publish(hidden_);
-    publish(neighbour_count_);
+    const Index n = size();
+    for (auto* a : {&volume_, &second_moment_, &boundary_area_}) a->resize(n);
+    for (auto* a : {&centroid_, &boundary_centroid_, &boundary_normal_}) a->resize(n);
+    hidden_.resize(n);
+    neighbour_count_.resize(n);
+    tbb::parallel_for(tbb::blocked_range<Index>(0, n, 4096), [&](const auto& r) {
+      for (Index i = r.begin(); i != r.end(); ++i) {
+        const CellMeasures& m = cell_measures_[rank_[i]];
+        volume_[i] = m.volume;
+        second_moment_[i] = m.second_moment;
+        boundary_area_[i] = m.boundary_area;
+        centroid_[i] = m.centroid;
+        boundary_centroid_[i] = m.boundary_centroid;
+        boundary_normal_[i] = m.boundary_normal;
+        hidden_[i] = m.hidden;
+        neighbour_count_[i] = m.neighbours;
+      }
+    });
   }
 
   struct MeasureScratch {
     CellAccumulator<D, Scalar> acc;
     std::conditional_t<(D == 2 || D == 3), CellAssembler<D, Scalar>, char> assembler;
   };
-  /// Measures of the cell of internal site k (stored at k; publish_measures
-  /// puts them in the caller's order).
+  /// Measures of the cell of internal site k (into cell_measures_[k]).
   void measure_cell(Index k, MeasureScratch& scratch, std::vector<FacetType>& out) {
     auto& acc = scratch.acc;
     const Index i = order_[k];
-    if (!cells_.present[k]) {
-      hidden_[k] = 1;
-      return;
-    }
+    CellMeasures& m = cell_measures_[k];
+    m = CellMeasures{};
+    if (!cells_.present[k]) return;
+    m.hidden = false;
     if (cells_.on_hull[k])
       throw numerical_error("PowerDiagram: site " + std::to_string(i) + " has an unbounded clipped cell (internal error)");
     acc.reset();
@@ -457,9 +526,9 @@ class PowerDiagram {
     } else {
       for (Index c : incident) accumulate_flags<D, D, Scalar>(k, cells_.cells[c], points_, point_weights_, acc);
     }
-    volume_[k] = acc.volume;
-    second_moment_[k] = acc.second_moment;
-    centroid_[k] = acc.moment / acc.volume;
+    m.volume = acc.volume;
+    m.second_moment = acc.second_moment;
+    m.centroid = acc.moment / acc.volume;
     const Scalar area_tol = Scalar(1e-12) * std::pow(std::abs(acc.volume), Scalar(D - 1) / D);
     const Point qi = points_[k];
     Scalar b_area = 0;
@@ -475,7 +544,7 @@ class PowerDiagram {
         b_normal += f.area * diff / l;
         continue;
       }
-      if (std::abs(f.area) > area_tol) ++neighbour_count_[k];
+      if (std::abs(f.area) > area_tol) ++m.neighbours;
       const Index o = order_[origin_[f.j]];
       const Point shift = qj - points_[origin_[f.j]];
       // each facet once, from its site of smaller index (periodic self-facets: positive shift)
@@ -496,9 +565,9 @@ class PowerDiagram {
       if (a.j != b.j) return a.j < b.j;
       return std::lexicographical_compare(a.shift.data(), a.shift.data() + D, b.shift.data(), b.shift.data() + D);
     });
-    boundary_area_[k] = b_area;
-    boundary_normal_[k] = b_normal;
-    if (b_area != 0) boundary_centroid_[k] = b_moment / b_area;
+    m.boundary_area = b_area;
+    m.boundary_normal = b_normal;
+    if (b_area != 0) m.boundary_centroid = b_moment / b_area;
   }
 
   template <class Dom>
@@ -590,6 +659,10 @@ class PowerDiagram {
   LargeVector<Point> points_;
   LargeVector<Scalar> point_weights_;
   std::vector<Index> origin_;  // (internal indices)
+  std::vector<Index> source_;  // every point: the internal site whose weight it carries
+  Scalar periodic_margin_ = 0;  // periodic box: the copies cover the box grown by this
+  bool sites_changed_ = true;   // set_sites since the last update (no repair then)
+  std::size_t repaired_updates_ = 0;
   std::vector<Index> order_, rank_;  // internal index -> caller's, and back
   RegularTriangulation<D, Traits> rt_;
   TriangulationCells<D> cells_;
@@ -597,6 +670,7 @@ class PowerDiagram {
   LargeVector<std::uint64_t> crossed_;  // add_ghosts: planes crossed by each cell
   LargeVector<Point> centers_;          // D <= 3: weighted circumcenter of cells_.cells[c]
   std::vector<std::vector<FacetType>> chunk_facets_;  // compute_measures: facets per chunk of sites
+  LargeVector<CellMeasures> cell_measures_;           // compute_measures: per internal index
   // results
   LargeVector<Scalar> volume_, second_moment_, boundary_area_;
   LargeVector<Point> centroid_, boundary_centroid_, boundary_normal_;
@@ -607,7 +681,11 @@ class PowerDiagram {
 
 template <int D, class Traits>
 void PowerDiagram<D, Traits>::update() {
-  build_triangulation();
+  if (!sites_changed_ && repair_triangulation())
+    ++repaired_updates_;
+  else
+    build_triangulation();
+  sites_changed_ = false;
   compute_measures();
 }
 

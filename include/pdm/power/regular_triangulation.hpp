@@ -22,7 +22,6 @@
 #include <array>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <span>
 #include <utility>
 #include <vector>
@@ -47,10 +46,12 @@ template <int D>
 struct TriangulationCells {
   int dimension = -1;                 ///< affine dimension of the triangulation
   /// Finite full cells with a vertex below keep_below, vertex indices
-  /// ascending, cells in lexicographic order: the order is canonical (it does
-  /// not depend on CGAL's storage, hence not on the number of threads), and
-  /// for spatially sorted indices nearby cells are nearby in memory. (An
-  /// extraction without adjacency leaves the cells in CGAL's order.)
+  /// ascending. The order never depends on the number of threads: 3D and dD
+  /// cells come in lexicographic order (CGAL's parallel 3D insertion stores
+  /// them in an order that does), 2D cells in the order of CGAL's storage,
+  /// which its sequential insertion of the spatially sorted points fixes. In
+  /// both, for spatially sorted indices nearby cells are nearby in memory. (An
+  /// extraction without adjacency leaves every D in CGAL's order.)
   LargeVector<Simplex<D>> cells;
   std::vector<char> present;          ///< present[k]: point k is a vertex
   std::vector<char> on_hull;          ///< on_hull[k]: vertex k touches an infinite cell
@@ -106,9 +107,9 @@ void finish_cells(TriangulationCells<D>& out, Index total) {
   sort_cells(out, total);
 }
 /// Sorts the vertices of each positively oriented cell, recording the parity
-/// of the sort (the adjacency follows its vertices), then sorts the cells.
+/// of the sort (the adjacency follows its vertices), then, if `sort`, sorts the cells.
 template <int D>
-void finish_oriented_cells(TriangulationCells<D>& out, Index total) {
+void finish_oriented_cells(TriangulationCells<D>& out, Index total, bool sort) {
   out.orientation.resize(out.cells.size());
   for (std::size_t k = 0; k < out.cells.size(); ++k) {
     auto& c = out.cells[k];
@@ -122,7 +123,7 @@ void finish_oriented_cells(TriangulationCells<D>& out, Index total) {
       }
     out.orientation[k] = sign;
   }
-  sort_cells(out, total);
+  if (sort) sort_cells(out, total);
 }
 constexpr Index keep_all = std::numeric_limits<Index>::max();
 template <std::size_t N>
@@ -130,6 +131,113 @@ bool has_vertex_below(const std::array<Index, N>& c, Index keep_below) {
   for (Index v : c)
     if (v < keep_below) return true;
   return false;
+}
+
+/// 2D: turns `tc` (every finite cell extracted, with adjacency) into the
+/// regular triangulation of the same points under new weights by Lawson's
+/// edge flips, the flip algorithm on the lifted points (x, |x|^2 - w): an edge
+/// whose opposite vertex lies strictly inside the power circle of the cell
+/// across it is flipped, until every edge is locally regular; a locally convex
+/// lifted surface over the convex hull is the lower hull, so the result is
+/// regular, with the same vertices. A non-regular edge whose quadrilateral is
+/// not strictly convex cannot be flipped; it waits until a flip next to it
+/// changes its quadrilateral. Returns false, leaving `tc` to be rebuilt, when
+/// flips alone cannot reach regularity: such an edge is left at the end (a
+/// vertex must be hidden, or the flips are stuck), or more than 64 flips per
+/// cell. The caller deals with the points that are not vertices (they may
+/// have to appear). Exact predicates (CGAL's Epick); sequential, so the result
+/// does not depend on the number of threads.
+template <class Points, class Weights>
+bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weights& weights) {
+  using K = CGAL::Epick;
+  const auto power_side = K().power_side_of_oriented_power_circle_2_object();
+  const auto orientation = K().orientation_2_object();
+  auto weighted = [&](Index v) {
+    return K::Weighted_point_2(K::Point_2(points[v][0], points[v][1]), weights[v]);
+  };
+  auto bare = [&](Index v) { return K::Point_2(points[v][0], points[v][1]); };
+  auto position = [&](Index c, Index v) {
+    const auto& s = tc.cells[std::size_t(c)];
+    return s[0] == v ? 0 : s[1] == v ? 1 : 2;
+  };
+  // cell c counter-clockwise from its vertex at position p: {p, next, next}
+  // (p, p+1, p+2 mod 3) is an even permutation: it has the cell's orientation
+  auto ccw_from = [&](Index c, int p) {
+    const int a = (p + 1) % 3, b = (p + 2) % 3;
+    return tc.orientation[std::size_t(c)] > 0 ? std::array<int, 3>{p, a, b} : std::array<int, 3>{p, b, a};
+  };
+  // stores counter-clockwise vertices v with adj[k] across the edge opposite v[k]
+  auto store = [&](Index c, std::array<Index, 3> v, std::array<Index, 3> adj) {
+    signed char sign = 1;
+    for (int x = 1; x < 3; ++x)
+      for (int y = x; y > 0 && v[y] < v[y - 1]; --y) {
+        std::swap(v[y], v[y - 1]);
+        std::swap(adj[y], adj[y - 1]);
+        sign = static_cast<signed char>(-sign);
+      }
+    tc.cells[std::size_t(c)] = v;
+    tc.adjacent[std::size_t(c)] = adj;
+    tc.orientation[std::size_t(c)] = sign;
+  };
+  auto repoint = [&](Index n, Index from, Index to) {
+    if (n < 0) return;
+    for (auto& a : tc.adjacent[std::size_t(n)])
+      if (a == from) a = to;
+  };
+  const std::size_t cells = tc.cells.size();
+  std::vector<std::pair<Index, int>> stack;  // (cell, position of the vertex opposite the edge)
+  stack.reserve(cells * 3 / 2 + 16);
+  for (std::size_t c = 0; c < cells; ++c)
+    for (int p = 0; p < 3; ++p)
+      if (tc.adjacent[c][p] > Index(c)) stack.push_back({Index(c), p});
+  std::vector<std::pair<Index, int>> waiting;  // non-regular edges with a non-convex quadrilateral
+  std::size_t flips = 0;
+  // Invariant: every edge neither on the stack nor waiting is locally regular
+  // (a flip pushes the four edges whose triangles it changes).
+  auto locally_regular = [&](Index c, int p) {
+    const Index d = tc.adjacent[std::size_t(c)][p];
+    if (d < 0) return true;
+    const auto rc = ccw_from(c, p);
+    const auto& sc = tc.cells[std::size_t(c)];
+    int pd = 0;
+    while (tc.adjacent[std::size_t(d)][pd] != c) ++pd;
+    return power_side(weighted(sc[rc[0]]), weighted(sc[rc[1]]), weighted(sc[rc[2]]),
+                      weighted(tc.cells[std::size_t(d)][pd])) != CGAL::ON_POSITIVE_SIDE;
+  };
+  while (!stack.empty()) {
+    const auto [c, p] = stack.back();
+    stack.pop_back();
+    const Index d = tc.adjacent[std::size_t(c)][p];
+    if (d < 0) continue;
+    const auto rc = ccw_from(c, p);
+    const auto& sc = tc.cells[std::size_t(c)];
+    const Index x = sc[rc[0]], a = sc[rc[1]], b = sc[rc[2]];  // c = (x, a, b) counter-clockwise
+    int pd = 0;
+    while (tc.adjacent[std::size_t(d)][pd] != c) ++pd;
+    const Index y = tc.cells[std::size_t(d)][pd];  // d = (y, b, a)
+    if (power_side(weighted(x), weighted(a), weighted(b), weighted(y)) != CGAL::ON_POSITIVE_SIDE) continue;
+    if (orientation(bare(x), bare(a), bare(y)) != CGAL::LEFT_TURN ||
+        orientation(bare(x), bare(y), bare(b)) != CGAL::LEFT_TURN) {
+      waiting.push_back({c, p});  // not convex: a flip next to it may make it so
+      continue;
+    }
+    if (++flips > 64 * cells) return false;
+    const Index n_bx = tc.adjacent[std::size_t(c)][position(c, a)], n_xa = tc.adjacent[std::size_t(c)][position(c, b)];
+    const Index n_ay = tc.adjacent[std::size_t(d)][position(d, b)], n_yb = tc.adjacent[std::size_t(d)][position(d, a)];
+    store(c, {x, a, y}, {n_ay, d, n_xa});  // c' = (x, a, y)
+    store(d, {x, y, b}, {n_yb, n_bx, c});  // d' = (x, y, b)
+    repoint(n_ay, d, c);
+    repoint(n_bx, c, d);
+    stack.push_back({c, position(c, x)});  // edge (a, y)
+    stack.push_back({c, position(c, y)});  // edge (x, a)
+    stack.push_back({d, position(d, x)});  // edge (y, b)
+    stack.push_back({d, position(d, y)});  // edge (b, x)
+  }
+  // A waiting entry names the edge of cell c opposite position p at the time;
+  // if the cell changed since, a flip pushed (and checked) its edges again.
+  for (const auto& [c, p] : waiting)
+    if (!locally_regular(c, p)) return false;
+  return true;
 }
 }  // namespace detail
 
@@ -146,7 +254,8 @@ class RegularTriangulation {
 
   void clear();
   /// Inserts points[k] with weight weights[k] and index first + k; `parallel`
-  /// lets the 3D triangulation insert with TBB.
+  /// lets the 3D triangulation insert with TBB. The points should come in a
+  /// spatial order (each point is located from the previous one).
   void insert(std::span<const Vec<D>> points, std::span<const double> weights, Index first, bool parallel);
   /// Finite cells with at least one vertex index below keep_below; with
   /// `adjacency` false, only cells, present and on_hull (cells in CGAL's order).
@@ -174,13 +283,18 @@ class CgalTriangulation<2, Traits> {
   RT rt_;
 
  public:
+  /// The points come spatially sorted (PowerDiagram's Morton order), so they
+  /// go in one by one, each located from the last one's face: CGAL's range
+  /// insertion without its copies and its Hilbert sort (13% faster at 2·10^4).
   void insert(std::span<const Vec<2>> points, std::span<const double> weights, Index first, bool /*parallel*/) {
-    std::vector<std::pair<typename RT::Weighted_point, Index>> wp;
-    wp.reserve(points.size());
-    for (std::size_t k = 0; k < points.size(); ++k)
-      wp.emplace_back(typename RT::Weighted_point(typename K::Point_2(points[k][0], points[k][1]), weights[k]),
-                      first + Index(k));
-    rt_.insert(wp.begin(), wp.end());
+    typename RT::Face_handle hint;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const auto v =
+          rt_.insert(typename RT::Weighted_point(typename K::Point_2(points[k][0], points[k][1]), weights[k]), hint);
+      if (v == typename RT::Vertex_handle()) continue;
+      v->info() = first + Index(k);
+      hint = v->face();
+    }
   }
   void extract(TriangulationCells<2>& out, Index total, Index keep_below, bool adjacency) const {
     out.dimension = rt_.dimension();
@@ -213,7 +327,7 @@ class CgalTriangulation<2, Traits> {
     for (auto f : rt_.finite_face_handles())
       if (f->info() >= 0)
         for (int k = 0; k < 3; ++k) out.adjacent[std::size_t(f->info())][k] = f->neighbor(k)->info();
-    detail::finish_oriented_cells(out, total);
+    detail::finish_oriented_cells(out, total, /*sort=*/false);  // see TriangulationCells
   }
 };
 
@@ -274,7 +388,7 @@ class CgalTriangulation<3, Traits> {
     for (auto c : rt.finite_cell_handles())
       if (c->info() >= 0)
         for (int k = 0; k < 4; ++k) out.adjacent[std::size_t(c->info())][k] = c->neighbor(k)->info();
-    detail::finish_oriented_cells(out, total);
+    detail::finish_oriented_cells(out, total, /*sort=*/true);
   }
 
  public:
@@ -321,20 +435,10 @@ class CgalTriangulation {
   void insert(std::span<const Vec<D>> points, std::span<const double> weights, Index first, bool) {
     using WP = typename RT::Weighted_point;
     using P = typename K::Point_d;
-    std::vector<WP> wp;
-    wp.reserve(points.size());
-    for (std::size_t k = 0; k < points.size(); ++k)
-      wp.emplace_back(P(points[k].data(), points[k].data() + D), weights[k]);
-    std::vector<std::size_t> order(points.size());
-    std::iota(order.begin(), order.end(), 0);
-    // Lexicographic order gives the insertion hints some locality.
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return std::lexicographical_compare(points[a].data(), points[a].data() + D, points[b].data(),
-                                          points[b].data() + D);
-    });
-    typename RT::Vertex_handle hint;
-    for (std::size_t k : order) {
-      auto v = hint == typename RT::Vertex_handle() ? rt_.insert(wp[k]) : rt_.insert(wp[k], hint);
+    typename RT::Vertex_handle hint;  // the points come spatially sorted
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const WP p(P(points[k].data(), points[k].data() + D), weights[k]);
+      auto v = hint == typename RT::Vertex_handle() ? rt_.insert(p) : rt_.insert(p, hint);
       if (v != typename RT::Vertex_handle()) {
         v->data() = first + Index(k);
         hint = v;

@@ -100,8 +100,12 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   co.capacity.tolerance = o.capacity_tolerance / std::sqrt(double(n));
   co.capacity.throw_on_failure = true;
 
+  // One state for every capacity solve: each round starts from the last
+  // factor, and the measures of a round's end serve the regularity test and
+  // the final solve.
+  CapacityState<D, double> capacity;
   for (int round = 0;; ++round) {
-    const auto cr = centroidal(pd, density, co);
+    const auto cr = centroidal(pd, density, co, capacity);
     result.rounds = round + 1;
     result.position_steps += cr.iterations;
     result.capacity_iterations += cr.capacity_iterations;
@@ -111,8 +115,7 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
     result.converged = cr.converged;
     result.message = cr.message;
     // Regularity detection (3.4.6) on the local transport costs T_i.
-    const auto meas = measure(pd, density, MeasureParts::mass | MeasureParts::moments);
-    const auto scores = regularity_scores(pd, std::span<const double>(meas.second_moment));
+    const auto scores = regularity_scores(pd, std::span<const double>(capacity.measures.second_moment));
     const auto aliased = aliased_sites(pd, std::span<const double>(scores), tau);
     result.aliased_per_round.push_back(Index(aliased.size()));
     if (o.progress)
@@ -155,7 +158,7 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   CapacityOptions fin;
   fin.tolerance = o.final_tolerance;
   const std::vector<double> targets(n, m);
-  const auto fr = solve_capacities(pd, std::span<const double>(targets), density, fin);
+  const auto fr = solve_capacities(pd, std::span<const double>(targets), density, fin, capacity);
   result.capacity_iterations += fr.iterations;
   result.factorizations += fr.factorizations;
   result.cg_iterations += fr.cg_iterations;

@@ -92,9 +92,14 @@ bool place_sites(const C& c, Points& q) {
 }  // namespace detail
 
 /// Moves the sites of `c` towards a centroidal power diagram of `density`.
+/// `capacity` carries the last Cholesky factor of the capacity solves from the
+/// caller's earlier solves into this call and out of it; on return its
+/// measures are those of the final state (the parts of MeasureParts::standard,
+/// MeasureParts::all for Newton), so a caller can go on without measuring.
 template <MovableComplex C, class Rho = Uniform>
   requires DensityFor<Rho, C>
-CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptions& options = {}) {
+CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& options,
+                            CapacityState<C::dimension, typename C::Scalar>& capacity) {
   constexpr int D = C::dimension;
   using Scalar = typename C::Scalar;
   using Point = Vec<D, Scalar>;
@@ -148,7 +153,6 @@ CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptio
   Scalar beta = beta_lloyd;
   bool lloyd_phase = options.method == CentroidalMethod::schedule;
   bool measured = true;  // m holds the measures of the current state
-  CapacityState<D, Scalar> capacity;  // keeps the last factor between the capacity solves
   for (;;) {
     if (options.enforce_capacities) {
       // m: the measures of the current state (after a Lloyd move: none yet);
@@ -238,8 +242,17 @@ CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptio
     }
     ++result.iterations;
   }
+  capacity.measures = std::move(m);  // every exit above leaves m up to date
   result.seconds_total = total.lap();
   return result;
+}
+
+/// The same with a fresh CapacityState.
+template <MovableComplex C, class Rho = Uniform>
+  requires DensityFor<Rho, C>
+CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptions& options = {}) {
+  CapacityState<C::dimension, typename C::Scalar> capacity;
+  return centroidal(c, density, options, capacity);
 }
 
 /// One Lloyd step at fixed weights: q_i <- b_i^ρ (cells of zero mass stay).

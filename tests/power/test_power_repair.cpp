@@ -1,0 +1,136 @@
+// update() after set_weights alone repairs the 2D triangulation by edge flips
+// (detail::flip_to_regular) when it can, and rebuilds otherwise. Either way the
+// diagram must be the one built from scratch with the same weights.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "support/power_checks.hpp"
+
+using namespace pdm_test;
+using pdm::Index;
+
+namespace {
+
+/// Every measure of `a` against `b` (built from scratch), to rounding: the
+/// two sum the same pieces in different orders.
+template <class PD>
+void expect_same_diagram(const PD& a, const PD& b, const V<2>& period) {
+  ASSERT_EQ(a.size(), b.size());
+  const double h = std::sqrt(b.domain_volume() / double(b.size()));  // mean spacing
+  const double tol = 1e-12;
+  int mismatches = 0;
+  for (Index i = 0; i < a.size(); ++i) {
+    mismatches += a.is_hidden(i) != b.is_hidden(i);
+    mismatches += a.neighbour_count(i) != b.neighbour_count(i);
+    mismatches += !(std::abs(a.volume(i) - b.volume(i)) <= tol * h * h);
+    mismatches += !(std::abs(a.second_moment(i) - b.second_moment(i)) <= tol * h * h * h * h);
+    mismatches += !(std::abs(a.boundary_area(i) - b.boundary_area(i)) <= tol * h);
+    mismatches += !((a.boundary_normal_integral(i) - b.boundary_normal_integral(i)).norm() <= tol * h);
+    if (!b.is_hidden(i)) mismatches += !((a.centroid(i) - b.centroid(i)).norm() <= tol * h);
+  }
+  EXPECT_EQ(mismatches, 0) << "per-site measures differ from a fresh build";
+  const auto fa = facets_by_site<2>(a, period), fb = facets_by_site<2>(b, period);
+  int facet_mismatches = 0;
+  for (Index i = 0; i < a.size(); ++i) {
+    if (fa[i].size() != fb[i].size()) {
+      ++facet_mismatches;
+      continue;
+    }
+    for (const auto& [key, f] : fb[i]) {
+      const auto it = fa[i].find(key);
+      if (it == fa[i].end() || !(std::abs(it->second.area - f.area) <= tol * h) ||
+          (f.area > tol * h && !((it->second.centroid - f.centroid).norm() <= 1e-10 * h)))
+        ++facet_mismatches;
+    }
+  }
+  EXPECT_EQ(facet_mismatches, 0) << "facets differ from a fresh build";
+}
+
+/// From zero weights, perturbations of growing size (in units of h²): small
+/// ones are repaired by flips, large ones hide sites or move cells across the
+/// domain's boundary and need the rebuild. Both paths must be taken.
+template <class Dom>
+void check_repair(const Dom& domain, const pdm::PointList<2>& q, const V<2>& period, std::uint64_t seed) {
+  const Index n = Index(q.size());
+  const double h2 = domain.volume() / double(n);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0, 1);
+  pdm::PowerDiagram<2> pd(domain, q);
+  int updates = 0, rebuilds_with_hidden = 0;
+  for (double size : {1e-4, 1e-3, 1e-2, 0.1, 0.3, 1.0, 3.0}) {
+    for (int step = 0; step < 3; ++step) {  // a walk: each step repairs the last step's diagram
+      std::vector<double> w(pd.weights().begin(), pd.weights().end());
+      for (auto& x : w) x += size * h2 * gauss(rng);
+      const std::size_t repaired = pd.repaired_updates();
+      pd.set_weights(w);
+      pd.update();
+      ++updates;
+      const pdm::PowerDiagram<2> fresh(domain, q, w);
+      SCOPED_TRACE("perturbation " + std::to_string(size) + " h^2, step " + std::to_string(step));
+      expect_same_diagram(pd, fresh, period);
+      Index hidden = 0;
+      for (Index i = 0; i < n; ++i) hidden += fresh.is_hidden(i);
+      // flips never hide a site: a diagram with hidden sites was rebuilt
+      if (hidden > 0) {
+        EXPECT_EQ(pd.repaired_updates(), repaired);
+        ++rebuilds_with_hidden;
+      }
+    }
+    pd.set_weights(std::vector<double>(n, 0.0));  // back to Voronoi (a rebuild if sites were hidden)
+    pd.update();
+  }
+  EXPECT_GE(pd.repaired_updates(), 6u) << "the small perturbations are repaired";
+  EXPECT_GT(rebuilds_with_hidden, 0) << "the large perturbations hide sites";
+  EXPECT_LT(int(pd.repaired_updates()), updates + 7);
+}
+
+pdm::PointList<2> random_sites_in(const pdm::AnyDomain<2>& domain, int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  pdm::PointList<2> q;
+  while (int(q.size()) < n) {
+    const V<2> x(u(rng), u(rng));
+    const bool inside = std::visit(
+        [&](const auto& d) {
+          if constexpr (std::decay_t<decltype(d)>::is_periodic) {
+            return d.contains(x);
+          } else {
+            for (const auto& hs : d.halfspaces())
+              if (!(hs.signed_distance(x) < -1e-9)) return false;
+            return d.contains(x);
+          }
+        },
+        domain);
+    if (inside) q.push_back(x);
+  }
+  return q;
+}
+
+}  // namespace
+
+TEST(PowerRepair, BoxMatchesAFreshBuildOnBothPaths) {
+  const pdm::Box<2> box;
+  check_repair(box, random_sites_in(box, 1500, 71), V<2>::Zero(), 72);
+}
+
+TEST(PowerRepair, TorusMatchesAFreshBuildOnBothPaths) {
+  const pdm::PeriodicBox<2> torus;
+  check_repair(torus, random_sites_in(torus, 1500, 73), V<2>(1, 1), 74);
+}
+
+TEST(PowerRepair, TriangleMatchesAFreshBuildOnBothPaths) {
+  const pdm::ConvexPolytope<2> triangle({{V<2>(-1, 0), 0}, {V<2>(0, -1), 0}, {V<2>(1, 1), 1}});
+  check_repair(triangle, random_sites_in(triangle, 1500, 75), V<2>::Zero(), 76);
+}
+
+TEST(PowerRepair, MovingTheSitesAlwaysRebuilds) {
+  const pdm::Box<2> box;
+  auto q = random_sites_in(box, 500, 77);
+  pdm::PowerDiagram<2> pd(box, q);
+  for (auto& x : q) x *= 0.999;
+  pd.set_sites(q);
+  pd.update();
+  EXPECT_EQ(pd.repaired_updates(), 0u);
+  expect_same_diagram(pd, pdm::PowerDiagram<2>(box, q), V<2>::Zero());
+}
