@@ -68,8 +68,10 @@ void run(benchmark::State& state, bool ratio_targets, const Rho& rho) {
     state.ResumeTiming();
     r = pdm::solve_capacities(pd, std::span<const double>(targets), rho, opt);
     state.PauseTiming();
+    const pdm::PointList<D> q(pd.sites().begin(), pd.sites().end());
     const auto t0 = std::chrono::steady_clock::now();
-    pd.update();  // one diagram build, at the solution
+    pd.set_sites(q);  // new sites: a rebuild (new weights alone would be a repair)
+    pd.update();      // one diagram build, at the solution
     build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.ResumeTiming();
   }
