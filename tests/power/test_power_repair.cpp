@@ -124,6 +124,15 @@ TEST(PowerRepair, TriangleMatchesAFreshBuildOnBothPaths) {
   check_repair(triangle, random_sites_in(triangle, 1500, 75), V<2>::Zero(), 76);
 }
 
+TEST(PowerRepair, CocircularGridMatchesAFreshBuildOnBothPaths) {
+  // Zero weights on a grid: every quadrilateral is cocircular, so the first
+  // perturbation decides all of them by flips.
+  pdm::PointList<2> q;
+  for (int a = 0; a < 36; ++a)
+    for (int b = 0; b < 36; ++b) q.push_back(V<2>((a + 0.5) / 36, (b + 0.5) / 36));
+  check_repair(pdm::Box<2>(), q, V<2>::Zero(), 78);
+}
+
 TEST(PowerRepair, MovingTheSitesAlwaysRebuilds) {
   const pdm::Box<2> box;
   auto q = random_sites_in(box, 500, 77);

@@ -41,6 +41,16 @@ void expect_lloyd_monotone(pdm::PowerDiagram<D>& pd, const Rho& rho, int steps) 
   EXPECT_LT(r.gradient_history.back(), r.gradient_history.front());
 }
 
+/// Algorithm 1's loop: Lloyd then gradient descent, alternating with capacities.
+pdm::CentroidalOptions algorithm1_options(double gradient_tolerance) {
+  pdm::CentroidalOptions opt;
+  opt.method = pdm::CentroidalMethod::schedule;
+  opt.enforce_capacities = true;
+  opt.gradient_tolerance = gradient_tolerance;
+  opt.max_iterations = 500;
+  return opt;
+}
+
 }  // namespace
 
 TEST(Lloyd, DecreasesTheEnergyAtFixedWeights) {
@@ -120,12 +130,7 @@ TEST(Centroidal, NewtonWithAnImageDensityAndOnATorus) {
 TEST(Centroidal, AlternatingWithCapacitiesGivesCapacityConstrainedCentroidalDiagrams) {
   const auto image = smooth_image(64);
   pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(150, 14));
-  pdm::CentroidalOptions opt;
-  opt.method = pdm::CentroidalMethod::schedule;
-  opt.enforce_capacities = true;
-  opt.gradient_tolerance = 0.01;
-  opt.max_iterations = 500;
-  const auto r = pdm::centroidal(pd, image, opt);
+  const auto r = pdm::centroidal(pd, image, algorithm1_options(0.01));
   EXPECT_TRUE(r.converged) << r.message;
   EXPECT_GT(r.capacity_iterations, 0);
   // The capacities were enforced before the last gradient evaluation.
@@ -139,11 +144,7 @@ TEST(Centroidal, AlternatingWithCapacitiesGivesCapacityConstrainedCentroidalDiag
 TEST(Centroidal, CarriesTheCapacityStateInAndOut) {
   const auto image = smooth_image(64);
   pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(300, 16));
-  pdm::CentroidalOptions opt;
-  opt.method = pdm::CentroidalMethod::schedule;
-  opt.enforce_capacities = true;
-  opt.gradient_tolerance = 0.02;
-  opt.max_iterations = 500;
+  pdm::CentroidalOptions opt = algorithm1_options(0.02);
   opt.capacity.tolerance = 1e-4;
   pdm::CapacityState<2> state;
   const auto r = pdm::centroidal(pd, image, opt, state);
