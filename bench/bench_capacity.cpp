@@ -81,9 +81,9 @@ void run(benchmark::State& state, bool ratio_targets, const Rho& rho) {
   state.counters["build_s"] = build;
   state.counters["iter_s"] = r.seconds_total / std::max(1, r.iterations);
   state.counters["iter_per_build"] = r.seconds_total / std::max(1, r.iterations) / build;
-  state.counters["factor_s"] = r.seconds_factorization;
-  state.counters["update_s"] = r.seconds_update;
-  state.counters["measure_s"] = r.seconds_measure;
+  state.counters["factor_s"] = r.timings.factorization;
+  state.counters["update_s"] = r.timings.update;
+  state.counters["measure_s"] = r.timings.measure;
   state.counters["analyses"] = r.symbolic_analyses;
   state.counters["factorizations"] = r.factorizations;
   state.counters["cg"] = r.cg_iterations;

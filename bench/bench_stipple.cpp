@@ -10,7 +10,8 @@
 // Counters: rounds (restarts + 1), steps (Lloyd + gradient), newton (capacity
 // iterations), err (final max relative capacity error), factor and cg (the
 // capacity solves' Cholesky factorizations and conjugate-gradient iterations),
-// cap_s (seconds in capacity solves). Where the time goes
+// cap_s (seconds in capacity solves), update_s, measure_s, linear_s (seconds
+// in diagram updates, density measures, linear algebra). Where the time goes
 // (diagram, clipping, exact integration, linear solves): run under `perf
 // record` (docs/benchmarks.md).
 //
@@ -60,6 +61,9 @@ void report(benchmark::State& state, const pdm::BlueNoiseResult<D>& r) {
   state.counters["factor"] = r.factorizations;
   state.counters["cg"] = r.cg_iterations;
   state.counters["cap_s"] = r.seconds_capacity;
+  state.counters["update_s"] = r.timings.update;
+  state.counters["measure_s"] = r.timings.measure;
+  state.counters["linear_s"] = r.timings.assembly + r.timings.factorization + r.timings.solve;
 }
 
 void BM_Stipple(benchmark::State& state) {

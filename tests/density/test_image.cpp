@@ -214,6 +214,15 @@ TEST(ImageDensity, ExactAgainstBruteForceClipping) {
   EXPECT_GT(checked, 60);
 }
 
+TEST(ImageDensity, ExactOnAnOffsetImageWithOblongPixels) {
+  // Far from the origin, pixels 0.7 x 1.3: integration relative to each site.
+  const auto img = random_image(11, 7, 21).placed(P2(100, -50), P2(100 + 11 * 0.7, -50 + 7 * 1.3));
+  pdm::PointList<2> q = pdm_test::random_sites<2>(30, 22);
+  for (auto& p : q) p = P2(100 + 11 * 0.7 * p[0], -50 + 7 * 1.3 * p[1]);
+  pdm::PowerDiagram<2> pd(img.rectangle(), q, pdm_test::random_weights(30, 0.3, 23));
+  expect_exact_against_brute_force(pd, img, 0);
+}
+
 TEST(ImageDensity, AgreesWithSupersampling) {
   const auto img = random_image(8, 8, 4, 0.3);
   pdm::PointList<2> q = pdm_test::random_sites<2>(12, 5);

@@ -249,6 +249,33 @@ TEST(Capacity, StopsOnTheCallersTolerance) {
   EXPECT_GT(r.error_history[r.error_history.size() - 2], 1e-3);
 }
 
+TEST(Capacity, StopsOnTheResidualCriterionOfAlgorithm1) {
+  // ‖V̄ - V‖₂ <= r · mean(V̄) alone (tolerance 0): the first iterate below it.
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(500, 19));
+  const auto targets = ratio_targets(500, 10, 1.0, 20);
+  pdm::CapacityOptions opt;
+  opt.tolerance = 0;
+  opt.residual_tolerance = 1e-4;
+  opt.start_from_zero = true;
+  const auto r = pdm::solve_capacities(pd, std::span<const double>(targets), pdm::Uniform{}, opt);
+  ASSERT_TRUE(r.converged) << r.message;
+  const double bound = 1e-4 / 500;  // r · mean target (Σ V̄ = |Ω| = 1)
+  double residual = 0;              // on the complex itself
+  for (Index i = 0; i < pd.size(); ++i) residual += std::pow(pd.volume(i) - targets[i], 2);
+  EXPECT_LE(std::sqrt(residual), bound * (1 + 1e-9));
+  const auto& h = r.residual_history;
+  ASSERT_GE(h.size(), 2u);
+  EXPECT_LE(h.back(), bound);
+  EXPECT_GT(h[h.size() - 2], bound);
+  // Where the time went: every part accounted for, within the total.
+  const auto& t = r.timings;
+  EXPECT_GT(t.update, 0);
+  EXPECT_GT(t.measure, 0);
+  EXPECT_GT(t.assembly, 0);
+  EXPECT_GT(t.factorization + t.solve, 0);
+  EXPECT_LE(t.update + t.measure + t.assembly + t.factorization + t.solve, r.seconds_total);
+}
+
 TEST(Capacity, RejectsInconsistentTargets) {
   pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(50, 19));
   auto expect_message = [&](std::vector<double> t, const std::string& needle) {

@@ -133,6 +133,11 @@ TEST(Centroidal, AlternatingWithCapacitiesGivesCapacityConstrainedCentroidalDiag
   const auto r = pdm::centroidal(pd, image, algorithm1_options(0.01));
   EXPECT_TRUE(r.converged) << r.message;
   EXPECT_GT(r.capacity_iterations, 0);
+  // The timings cover the capacity solves and the position steps, within the total.
+  const auto& t = r.timings;
+  EXPECT_GT(t.update, 0);
+  EXPECT_GT(t.measure, 0);
+  EXPECT_LE(t.update + t.measure + t.assembly + t.factorization + t.solve, r.seconds_total);
   // The capacities were enforced before the last gradient evaluation.
   const auto m = pdm::measure(pd, image);
   const double target = image.total_mass() / pd.size();

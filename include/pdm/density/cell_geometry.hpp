@@ -77,16 +77,14 @@ class FacetLocator {
   explicit FacetLocator(const C& c) : facets_(c.facets()) {
     const Index n = c.size();
     begin_.assign(n + 1, 0);
-    for (const auto& f : facets_) {
-      ++begin_[f.i + 1];
-      if (f.j != f.i) ++begin_[f.j + 1];
-    }
+    for (const auto& f : facets_) ++begin_[f.i + 1], ++begin_[f.j + 1];  // a periodic self-facet: twice
     for (Index i = 0; i < n; ++i) begin_[i + 1] += begin_[i];
-    incident_.resize(begin_[n]);
+    sides_.resize(begin_[n]);
     std::vector<Index> fill(begin_.begin(), begin_.end() - 1);
     for (Index k = 0; k < Index(facets_.size()); ++k) {
-      incident_[fill[facets_[k].i]++] = k;
-      if (facets_[k].j != facets_[k].i) incident_[fill[facets_[k].j]++] = k;
+      const auto& f = facets_[k];
+      sides_[fill[f.i]++] = {f.j, k, true, f.shift};
+      sides_[fill[f.j]++] = {f.i, k, false, Point(-f.shift)};
     }
   }
 
@@ -95,15 +93,10 @@ class FacetLocator {
     Hit best;
     Scalar best_d = std::numeric_limits<Scalar>::infinity();
     for (Index k = begin_[i]; k < begin_[i + 1]; ++k) {
-      const auto& f = facets_[incident_[k]];
-      if (f.i == i && f.j == o) {
-        const Scalar d = (f.shift - shift).squaredNorm();
-        if (d < best_d) best_d = d, best = {incident_[k], true};
-      }
-      if (f.j == i && f.i == o) {
-        const Scalar d = (f.shift + shift).squaredNorm();
-        if (d < best_d) best_d = d, best = {incident_[k], false};
-      }
+      const Side& s = sides_[k];
+      if (s.other != o) continue;
+      const Scalar d = (s.shift - shift).squaredNorm();
+      if (d < best_d) best_d = d, best = {s.facet, s.owner};
     }
     return best;
   }
@@ -117,13 +110,23 @@ class FacetLocator {
     return locate(i, o, Point(c.extended_point(g) - c.site(o)));
   }
 
-  std::span<const Index> incident(Index i) const {
-    return std::span<const Index>(incident_).subspan(begin_[i], begin_[i + 1] - begin_[i]);
+  /// f(k) for each facet k that cell i owns (facets[k].i == i), in facet order.
+  template <class F>
+  void for_each_owned(Index i, F&& f) const {
+    for (Index k = begin_[i]; k < begin_[i + 1]; ++k)
+      if (sides_[k].owner) f(sides_[k].facet);
   }
 
  private:
+  struct Side {  // a facet seen from one of its two cells
+    Index other;   ///< the cell across
+    Index facet;   ///< index into c.facets()
+    bool owner;    ///< this cell is facets[facet].i
+    Point shift;   ///< q_other's copy across is at q_other + shift
+  };
   std::span<const Facet<D, Scalar>> facets_;  // valid until the complex is updated
-  std::vector<Index> begin_, incident_;
+  std::vector<Index> begin_;
+  std::vector<Side> sides_;  // per cell, contiguous: one cache line or two per lookup
 };
 
 }  // namespace pdm

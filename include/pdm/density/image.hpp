@@ -13,13 +13,14 @@
 // Outside the rectangle ρ = 0; on a periodic domain the rectangle must be the
 // periodic box and the image tiles the plane.
 //
-// Exact integration. Each cell (a convex polygon, cell_polygon(i)) is cut into
-// horizontal pixel bands; within a band the piece is a convex polygon whose
-// lower and upper chains are linear between breakpoints (its vertices and the
-// pixel columns). On every such interval the integrands (U - L), x(U - L),
-// (U² - L²)/2 and x²(U - L) + (U³ - L³)/3 are polynomials of degree <= 3 in x,
-// so Simpson's rule is exact. Facets are split where they cross pixel edges.
-// Cost per cell: O(pixels covered + bands · vertices + facet length in pixels).
+// Exact integration (BoundaryIntegrator). By Green's theorem each cell
+// integral is a line integral over the cell's boundary (a convex polygon,
+// cell_polygon(i)) of an x-antiderivative of ρ, ρx, ρy, ρ|x|²; in each pixel
+// band these antiderivatives are prefix sums over the pixel columns plus a
+// polynomial inside the pixel. Split where it crosses pixel edges, every
+// boundary piece lies in one pixel, where the integrands are polynomials of
+// degree <= 3 and Simpson's rule is exact. Facets are integrated in the same
+// walk. Cost per cell: O(pixels of its bounding box + boundary length in pixels).
 // A facet lying exactly on a pixel edge takes the mean of the two pixels.
 #include <algorithm>
 #include <cmath>
@@ -127,140 +128,17 @@ struct ImageGrid {
   // Grid line k along axis a, relative to o.
   double line(int axis, long k) const { return image.lower()[axis] + k * image.pixel_size()[axis] - origin[axis]; }
   long cell_of(int axis, double relative) const {
-    return long(std::floor((relative + origin[axis] - image.lower()[axis]) / image.pixel_size()[axis]));
+    const double v = (relative + origin[axis] - image.lower()[axis]) / image.pixel_size()[axis];
+    const long k = long(v);  // floor, inline (std::floor is a library call without SSE4.1)
+    return k - long(double(k) > v);
   }
   long count(int axis) const { return axis == 0 ? image.width() : image.height(); }
 };
 
-/// Clips a convex polygon to y >= y0 (keep_above) or y <= y0.
-inline void clip_y(const std::vector<Vec<2>>& in, double y0, bool keep_above, std::vector<Vec<2>>& out) {
-  out.clear();
-  const std::size_t m = in.size();
-  for (std::size_t k = 0; k < m; ++k) {
-    const Vec<2>& a = in[k];
-    const Vec<2>& b = in[(k + 1) % m];
-    const bool ia = keep_above ? a[1] >= y0 : a[1] <= y0;
-    const bool ib = keep_above ? b[1] >= y0 : b[1] <= y0;
-    if (ia) out.push_back(a);
-    if (ia != ib) {
-      const double t = (y0 - a[1]) / (b[1] - a[1]);
-      out.push_back(Vec<2>(a[0] + t * (b[0] - a[0]), y0));
-    }
-  }
-}
-
-/// Work buffers of integrate_polygon, reused across cells.
-struct PolygonScratch {
-  std::vector<Vec<2>> above, band, lower, upper;
-};
-
-/// Exact integrals of the image over the convex polygon `poly` (coordinates
-/// relative to grid.origin, either orientation).
-inline PolygonIntegrals integrate_polygon(const ImageGrid& grid, const std::vector<Vec<2>>& poly,
-                                          PolygonScratch& scratch) {
-  PolygonIntegrals out;
-  if (poly.size() < 3) return out;
-  double ymin = poly[0][1], ymax = poly[0][1];
-  for (const auto& p : poly) ymin = std::min(ymin, p[1]), ymax = std::max(ymax, p[1]);
-  long b0 = grid.cell_of(1, ymin), b1 = grid.cell_of(1, ymax);
-  if (!grid.periodic) b0 = std::max(b0, 0L), b1 = std::min(b1, grid.count(1) - 1);
-  auto& [above, band, lower, upper] = scratch;
-  for (long b = b0; b <= b1; ++b) {
-    const double ya = grid.line(1, b), yb = grid.line(1, b + 1);
-    clip_y(poly, ya, true, above);
-    clip_y(above, yb, false, band);
-    if (band.size() < 3) continue;
-    // Lower and upper chains, by increasing x, between the extreme vertices.
-    const std::size_t m = band.size();
-    std::size_t left = 0, right = 0;
-    for (std::size_t k = 1; k < m; ++k) {
-      if (band[k][0] < band[left][0] || (band[k][0] == band[left][0] && band[k][1] < band[left][1])) left = k;
-      if (band[k][0] > band[right][0] || (band[k][0] == band[right][0] && band[k][1] > band[right][1])) right = k;
-    }
-    const double xmin = band[left][0], xmax = band[right][0];
-    if (!(xmax > xmin)) continue;
-    // Orientation decides which way round is the lower chain.
-    double area2 = 0;
-    for (std::size_t k = 0; k < m; ++k) area2 += band[k][0] * band[(k + 1) % m][1] - band[(k + 1) % m][0] * band[k][1];
-    if (area2 == 0) continue;
-    const int step_lower = area2 > 0 ? 1 : int(m) - 1;  // counter-clockwise: left -> right along the bottom
-    lower.clear();
-    upper.clear();
-    for (std::size_t k = left;; k = (k + step_lower) % m) {
-      lower.push_back(band[k]);
-      if (k == right) break;
-    }
-    for (std::size_t k = left;; k = (k + m - step_lower) % m) {
-      upper.push_back(band[k]);
-      if (k == right) break;
-    }
-    double xs = xmin, xe = xmax;
-    if (!grid.periodic) {
-      xs = std::max(xs, grid.line(0, 0));
-      xe = std::min(xe, grid.line(0, grid.count(0)));
-    }
-    if (!(xe > xs)) continue;
-    // Sweep the breakpoints: chain vertices and column lines. Between two
-    // breakpoints both chains are straight: l(x), u(x) from their end values.
-    std::size_t il = 0, iu = 0;
-    struct Line {
-      double x0, y0, slope;
-      double at(double x) const { return y0 + (x - x0) * slope; }
-    };
-    auto line_of = [](const std::vector<Vec<2>>& chain, std::size_t k) {
-      const Vec<2>& p = chain[k];
-      const Vec<2>& q = chain[k + 1];
-      const double dx = q[0] - p[0];
-      if (!(dx > 0)) return Line{p[0], 0.5 * (p[1] + q[1]), 0.0};
-      return Line{p[0], p[1], (q[1] - p[1]) / dx};
-    };
-    Line ll = line_of(lower, 0), lu = line_of(upper, 0);
-    long c = grid.cell_of(0, xs);
-    double xa = xs;
-    constexpr double third = 1.0 / 3;
-    while (xa < xe) {
-      if (il + 2 < lower.size() && lower[il + 1][0] <= xa) {
-        while (il + 2 < lower.size() && lower[il + 1][0] <= xa) ++il;
-        ll = line_of(lower, il);
-      }
-      if (iu + 2 < upper.size() && upper[iu + 1][0] <= xa) {
-        while (iu + 2 < upper.size() && upper[iu + 1][0] <= xa) ++iu;
-        lu = line_of(upper, iu);
-      }
-      while (grid.line(0, c + 1) <= xa) ++c;
-      while (grid.line(0, c) > xa) --c;
-      const double xb = std::min({xe, lower[il + 1][0], upper[iu + 1][0], grid.line(0, c + 1)});
-      if (!(xb > xa)) break;  // cannot happen: both chains end at x = xmax >= xe
-      const double rho = grid.image.band_value(b, c, grid.periodic);
-      if (rho != 0) {
-        // Simpson on [xa, xb], exact for the cubics; l and u are linear, so
-        // their midpoint values are the means of the end values.
-        const double la = ll.at(xa), lb = ll.at(xb), ua = lu.at(xa), ub = lu.at(xb);
-        const double xs3[3] = {xa, 0.5 * (xa + xb), xb}, ls[3] = {la, 0.5 * (la + lb), lb},
-                     us[3] = {ua, 0.5 * (ua + ub), ub}, ws[3] = {1, 4, 1};
-        double fm = 0, fx = 0, fy = 0, fr = 0;
-        for (int k = 0; k < 3; ++k) {
-          const double x = xs3[k], l = ls[k], u = us[k], d = u - l;
-          fm += ws[k] * d;
-          fx += ws[k] * x * d;
-          fy += ws[k] * (u * u - l * l);
-          fr += ws[k] * (x * x * d + (u * u * u - l * l * l) * third);
-        }
-        const double k = rho * (xb - xa) / 6;
-        out.mass += k * fm;
-        out.moment += k * Vec<2>(fx, 0.5 * fy);
-        out.second += k * fr;
-      }
-      xa = xb;
-    }
-  }
-  return out;
-}
-
-/// ρ at a point of a facet piece inside grid cell (b, c); a piece lying on a
-/// grid line takes the mean of the two grid cells it separates.
-inline double segment_value(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& d, const Vec<2>& mid) {
-  const long c = grid.cell_of(0, mid[0]), b = grid.cell_of(1, mid[1]);
+/// ρ on the piece of the facet a + t d inside grid cell (b, c) (the cell of
+/// its midpoint); a piece lying on a grid line takes the mean of the two grid
+/// cells it separates.
+inline double segment_value(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& d, long b, long c) {
   const double v = grid.image.band_value(b, c, grid.periodic);
   if (d[0] == 0 && grid.line(0, c) == a[0])  // on a vertical grid line
     return 0.5 * (v + grid.image.band_value(b, c - 1, grid.periodic));
@@ -269,39 +147,150 @@ inline double segment_value(const ImageGrid& grid, const Vec<2>& a, const Vec<2>
   return v;
 }
 
-/// Exact integrals of the image along the segment a -> b (relative coordinates).
-inline SegmentIntegrals integrate_segment(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& b,
-                                          std::vector<double>& ts) {
-  SegmentIntegrals out;
-  const Vec<2> d = b - a;
-  const double len = d.norm();
-  if (!(len > 0)) return out;
-  ts.clear();
-  ts.push_back(0);
-  ts.push_back(1);
-  for (int axis = 0; axis < 2; ++axis) {
-    if (d[axis] == 0) continue;
-    const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]);
-    for (long k = grid.cell_of(axis, lo) + 1; grid.line(axis, k) < hi; ++k) {
-      const double t = (grid.line(axis, k) - a[axis]) / d[axis];
-      if (t > 0 && t < 1) ts.push_back(t);
+/// Exact integrals of the image over a convex cell by Green's theorem,
+/// ∫_P g dA = ∮_∂P G dy with ∂G/∂x = g, for g = ρ, ρx, ρy, ρ|x|² (coordinates
+/// relative to grid.origin). In pixel band b the x-antiderivatives
+/// G_k(x) = ∫ρ s^k ds (k = 0, 1, 2) are prefix sums over the columns of the
+/// cell's bounding box plus a polynomial term inside the pixel; along a
+/// boundary piece within one pixel, G_0, G_1, y G_0 and G_2 + y² G_0 are
+/// polynomials of degree <= 3 in the edge parameter, so Simpson's rule on
+/// each piece is exact. The walk also integrates the facets asked for.
+class BoundaryIntegrator {
+ public:
+  /// Starts a cell: the band antiderivatives over the bounding box of `poly`.
+  void start(const ImageGrid& grid, const std::vector<Vec<2>>& poly) {
+    cell_ = PolygonIntegrals{};
+    double xmin = poly[0][0], xmax = poly[0][0], ymin = poly[0][1], ymax = poly[0][1];
+    double area2 = 0;
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+      const Vec<2>& p = poly[k];
+      const Vec<2>& q = poly[(k + 1) % poly.size()];
+      xmin = std::min(xmin, p[0]), xmax = std::max(xmax, p[0]);
+      ymin = std::min(ymin, p[1]), ymax = std::max(ymax, p[1]);
+      area2 += p[0] * q[1] - q[0] * p[1];
+    }
+    sign_ = area2 < 0 ? -1 : 1;
+    b0_ = grid.cell_of(1, ymin), b1_ = grid.cell_of(1, ymax);
+    c0_ = grid.cell_of(0, xmin), c1_ = grid.cell_of(0, xmax);
+    if (!grid.periodic) {
+      b0_ = std::max(b0_, 0L), b1_ = std::min(b1_, grid.count(1) - 1);
+      c0_ = std::max(c0_, 0L), c1_ = std::min(c1_, grid.count(0) - 1);
+    }
+    columns_ = c1_ >= c0_ ? c1_ - c0_ + 1 : 0;
+    if (b1_ < b0_) columns_ = 0;
+    if (columns_ == 0) return;
+    // powers of the column lines: X^1, X^2, X^3
+    lines_.resize(3 * std::size_t(columns_ + 1));
+    for (long j = 0; j <= columns_; ++j) {
+      const double x = grid.line(0, c0_ + j);
+      lines_[3 * j] = x, lines_[3 * j + 1] = x * x, lines_[3 * j + 2] = x * x * x;
+    }
+    const std::size_t stride = 3 * std::size_t(columns_ + 1);
+    prefix_.resize(std::size_t(b1_ - b0_ + 1) * stride);
+    rho_.resize(std::size_t(b1_ - b0_ + 1) * std::size_t(columns_));
+    for (long b = b0_; b <= b1_; ++b) {
+      double* s = &prefix_[std::size_t(b - b0_) * stride];
+      double* r = &rho_[std::size_t(b - b0_) * columns_];
+      s[0] = s[1] = s[2] = 0;
+      for (long j = 0; j < columns_; ++j) {
+        const double v = r[j] = grid.image.band_value(b, c0_ + j, grid.periodic);
+        const double* x0 = &lines_[3 * j];
+        const double* x1 = x0 + 3;
+        s[3 * j + 3] = s[3 * j] + v * (x1[0] - x0[0]);
+        s[3 * j + 4] = s[3 * j + 1] + v * (x1[1] - x0[1]) / 2;
+        s[3 * j + 5] = s[3 * j + 2] + v * (x1[2] - x0[2]) / 3;
+      }
     }
   }
-  std::sort(ts.begin(), ts.end());
-  for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
-    const double t0 = ts[k], t1 = ts[k + 1];
-    if (!(t1 > t0)) continue;
-    const Vec<2> mid = a + 0.5 * (t0 + t1) * d;
-    const double rho = segment_value(grid, a, d, mid);
-    if (rho == 0) continue;
-    const double l = rho * len * (t1 - t0);
-    const Vec<2> piece = (t1 - t0) * d;
-    out.mass += l;
-    out.moment += l * mid;
-    out.second += l * (mid * mid.transpose() + piece * piece.transpose() / 12);
+
+  /// Adds the edge a -> b of the cell; with `segment`, also its integrals
+  /// along the edge (ρ on a pixel edge: the mean of the two pixels).
+  void edge(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& b, SegmentIntegrals* segment) {
+    const Vec<2> d = b - a;
+    const bool green = d[1] != 0 && columns_ > 0;
+    if (!green && !segment) return;
+    // pieces between the grid lines crossed, by increasing t
+    ts_.clear();
+    ts_.push_back(0);
+    for (int axis = 0; axis < 2; ++axis) {
+      if (d[axis] == 0) continue;
+      const std::size_t from = ts_.size();
+      const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]);
+      for (long k = grid.cell_of(axis, lo) + 1; grid.line(axis, k) < hi; ++k) {
+        const double t = (grid.line(axis, k) - a[axis]) / d[axis];
+        if (t > 0 && t < 1) ts_.push_back(t);
+      }
+      if (d[axis] < 0) std::reverse(ts_.begin() + from, ts_.end());
+      std::inplace_merge(ts_.begin() + 1, ts_.begin() + from, ts_.end());
+    }
+    ts_.push_back(1);
+    const double len = segment ? d.norm() : 0;
+    for (std::size_t k = 0; k + 1 < ts_.size(); ++k) {
+      const double t0 = ts_[k], t1 = ts_[k + 1];
+      if (!(t1 > t0)) continue;
+      const Vec<2> p0 = a + t0 * d, p1 = a + t1 * d, mid = 0.5 * (p0 + p1);
+      const long band = grid.cell_of(1, mid[1]), column = grid.cell_of(0, mid[0]);  // the piece's pixel
+      if (green) add_green(band, column, p0, mid, p1);
+      if (!segment) continue;
+      const double rho = segment_value(grid, a, d, band, column);
+      if (rho == 0) continue;
+      const double l = rho * len * (t1 - t0);
+      const Vec<2> piece = (t1 - t0) * d;
+      segment->mass += l;
+      segment->moment += l * mid;
+      segment->second += l * (mid * mid.transpose() + piece * piece.transpose() / 12);
+    }
   }
-  return out;
-}
+
+  /// The cell's integrals, once every edge was added.
+  PolygonIntegrals cell() const {
+    PolygonIntegrals out = cell_;
+    out.mass *= sign_, out.moment *= sign_, out.second *= sign_;
+    return out;
+  }
+
+ private:
+  // Simpson on one piece p0 -> p1 inside one pixel (the integrands are cubic).
+  void add_green(long b, long column, const Vec<2>& p0, const Vec<2>& mid, const Vec<2>& p1) {
+    if (b < b0_ || b > b1_) return;  // outside the image: ρ = 0, G = 0
+    const long j = column - c0_;
+    const double* s = &prefix_[std::size_t(b - b0_) * 3 * std::size_t(columns_ + 1)];
+    const double* r = &rho_[std::size_t(b - b0_) * columns_];
+    const Vec<2>* pts[3] = {&p0, &mid, &p1};
+    constexpr double ws[3] = {1, 4, 1};
+    double g0 = 0, g1 = 0, gy = 0, g2 = 0;
+    for (int q = 0; q < 3; ++q) {
+      const double x = (*pts[q])[0], y = (*pts[q])[1];
+      double G0, G1, G2;
+      if (j < 0) {
+        G0 = G1 = G2 = 0;
+      } else if (j >= columns_) {
+        G0 = s[3 * columns_], G1 = s[3 * columns_ + 1], G2 = s[3 * columns_ + 2];
+      } else {
+        const double v = r[j], x2 = x * x;
+        G0 = s[3 * j] + v * (x - lines_[3 * j]);
+        G1 = s[3 * j + 1] + v * (x2 - lines_[3 * j + 1]) / 2;
+        G2 = s[3 * j + 2] + v * (x2 * x - lines_[3 * j + 2]) / 3;
+      }
+      g0 += ws[q] * G0;
+      g1 += ws[q] * G1;
+      gy += ws[q] * y * G0;
+      g2 += ws[q] * (G2 + y * y * G0);
+    }
+    const double k = (p1[1] - p0[1]) / 6;
+    cell_.mass += k * g0;
+    cell_.moment += k * Vec<2>(g1, gy);
+    cell_.second += k * g2;
+  }
+
+  PolygonIntegrals cell_;
+  int sign_ = 1;
+  long b0_ = 0, b1_ = -1, c0_ = 0, c1_ = -1, columns_ = 0;
+  std::vector<double> lines_;   // X_j, X_j², X_j³ for the column lines c0 .. c1 + 1
+  std::vector<double> prefix_;  // per band: G_0, G_1, G_2 at each column line
+  std::vector<double> rho_;     // per band: ρ of each column
+  std::vector<double> ts_;
+};
 
 template <class C>
 bool image_domain_check(const C& c, const ImageDensity& image) {
@@ -351,31 +340,33 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
   struct Scratch {
     std::vector<Point> poly;
     std::vector<Index> labels;
-    detail::PolygonScratch polygon;
-    std::vector<double> ts;
+    detail::BoundaryIntegrator integrator;
   };
   // chunks of cells: one task per cell costs more in scheduling than small cells in integration
   detail::for_each_cell<Scratch>(c, 64, [&](Index i, Scratch& s) {
     if (c.is_hidden(i)) return;
     const Point qi = c.site(i);
-    auto& [poly, labels, polygon, ts] = s;
+    auto& [poly, labels, integrator] = s;
     c.cell_polygon(i, poly, labels);
+    if (poly.size() < 3) return;
     for (auto& p : poly) p -= qi;
     const detail::ImageGrid grid{image, periodic, qi};
-    const PolygonIntegrals cell = detail::integrate_polygon(grid, poly, polygon);
+    integrator.start(grid, poly);
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+      const auto hit = want_facets ? locate->locate_extended(c, i, labels[k]) : FacetLocator<2, double>::Hit{};
+      const bool owned = hit.facet >= 0 && hit.owner;  // else ∂Ω, or integrated by the owner
+      SegmentIntegrals seg;
+      integrator.edge(grid, poly[k], poly[(k + 1) % poly.size()], owned ? &seg : nullptr);
+      if (!owned) continue;
+      m.facet_mass[hit.facet] += seg.mass;
+      if (facet_moments) m.facet_centroid[hit.facet] += seg.moment;  // ∫ρ(x - q_i), finished below
+      if (covariance) m.facet_covariance[hit.facet] += seg.second;
+    }
+    const PolygonIntegrals cell = integrator.cell();
     m.mass[i] = cell.mass;
     if (moments && cell.mass > 0) {
       m.centroid[i] = qi + cell.moment / cell.mass;
       m.second_moment[i] = cell.second;
-    }
-    if (!want_facets) return;
-    for (std::size_t k = 0; k < poly.size(); ++k) {
-      const auto hit = locate->locate_extended(c, i, labels[k]);
-      if (hit.facet < 0 || !hit.owner) continue;  // ∂Ω, or integrated by the owner
-      const SegmentIntegrals seg = detail::integrate_segment(grid, poly[k], poly[(k + 1) % poly.size()], ts);
-      m.facet_mass[hit.facet] += seg.mass;
-      if (facet_moments) m.facet_centroid[hit.facet] += seg.moment;  // ∫ρ(x - q_i), finished below
-      if (covariance) m.facet_covariance[hit.facet] += seg.second;
     }
   });
   if (facet_moments) {

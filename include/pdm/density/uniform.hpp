@@ -50,11 +50,10 @@ void uniform_facet_covariance(const C& c, DensityMeasures<C::dimension, typename
       if (hit.facet < 0 || !hit.owner) return;
       m.facet_covariance[hit.facet] += facet_piece_second_moment<D, D, Scalar>(flag, qi);
     });
-    for (Index k : locate.incident(i)) {
-      if (facets[k].i != i) continue;
+    locate.for_each_owned(i, [&](Index k) {
       const Point d = facets[k].centroid - qi;
       m.facet_covariance[k] -= facets[k].area * d * d.transpose();  // about b_ij
-    }
+    });
   });
 }
 

@@ -16,4 +16,17 @@ struct HalfSpace {
   }
 };
 
+/// Where a site x lies in domain d, whose mirrors' hyperplanes are `planes`
+/// (d.halfspaces() for a bounded domain, none for a torus). A site must be
+/// strictly inside: on a bounding hyperplane it would coincide with its mirror.
+enum class SitePlacement { inside, not_finite, outside, on_boundary };
+template <class Dom, class Planes, class Point>
+SitePlacement site_placement(const Dom& d, const Planes& planes, const Point& x) {
+  if (!is_finite(x)) return SitePlacement::not_finite;
+  if (!d.contains(x)) return SitePlacement::outside;
+  for (const auto& h : planes)
+    if (!(h.signed_distance(x) < 0)) return SitePlacement::on_boundary;
+  return SitePlacement::inside;
+}
+
 }  // namespace pdm

@@ -211,16 +211,19 @@ class PowerDiagram {
     if constexpr (!Dom::is_periodic) planes = d.halfspaces();
     for (std::size_t i = 0; i < q.size(); ++i) {
       const Point& x = q[i];
-      if (!is_finite(x)) throw invalid_input("PowerDiagram: site " + std::to_string(i) + " has a non-finite coordinate");
-      if (!d.contains(x))
-        throw invalid_input("PowerDiagram: site " + std::to_string(i) + " at " + to_string(x) +
-                            (Dom::is_periodic ? " is outside the periodic box [lower, lower + period)"
-                                              : " is outside the domain"));
-      // A site on a bounding hyperplane coincides with its own mirror image.
-      for (const auto& h : planes)
-        if (!(h.signed_distance(x) < 0))
+      switch (site_placement(d, planes, x)) {
+        case SitePlacement::inside:
+          break;
+        case SitePlacement::not_finite:
+          throw invalid_input("PowerDiagram: site " + std::to_string(i) + " has a non-finite coordinate");
+        case SitePlacement::outside:
+          throw invalid_input("PowerDiagram: site " + std::to_string(i) + " at " + to_string(x) +
+                              (Dom::is_periodic ? " is outside the periodic box [lower, lower + period)"
+                                                : " is outside the domain"));
+        case SitePlacement::on_boundary:
           throw invalid_input("PowerDiagram: site " + std::to_string(i) + " at " + to_string(x) +
                               " lies on the boundary of the domain; sites must be strictly inside");
+      }
     }
   }
 
@@ -245,6 +248,7 @@ class PowerDiagram {
     rt_.clear();
     rt_.insert(std::span<const Point>(points_), std::span<const Scalar>(point_weights_), 0, parallel());
     rt_.extract(cells_, n, detail::keep_all, /*adjacency=*/false);  // enough to place the ghosts
+    centers_current_ = false;
     std::visit([&](const auto& d) { add_ghosts(d); }, domain_);
     build_incidence();
   }
@@ -262,6 +266,7 @@ class PowerDiagram {
                first, parallel());
     // Cells of ghosts only are never measured; 2D keeps them for repair_triangulation.
     rt_.extract(cells_, total, D == 2 ? detail::keep_all : size());
+    centers_current_ = false;
   }
 
   /// 2D, new weights only: the last triangulation, with the ghosts' weights
@@ -277,6 +282,7 @@ class PowerDiagram {
         if (!present) return false;
       for (Index k = 0; k < size(); ++k) point_weights_[k] = weights_[order_[k]];
       for (std::size_t g = std::size_t(size()); g < points_.size(); ++g) point_weights_[g] = point_weights_[source_[g]];
+      centers_current_ = false;
       if (!detail::flip_to_regular(cells_, points_, point_weights_)) return false;
       build_incidence();
       return std::visit([&](const auto& d) { return ghosts_still_clip(d); }, domain_);
@@ -287,16 +293,16 @@ class PowerDiagram {
   /// add_ghosts: inside Ω the mirrors never take anything from a site).
   template <class Dom>
     requires(!Dom::is_periodic)
-  bool ghosts_still_clip(const Dom& d) const {
+  bool ghosts_still_clip(const Dom& d) {
     const Index n = size();
     const auto planes = d.halfspaces();
     const Scalar tol = Scalar(1e-12) * (d.upper() - d.lower()).norm();
+    compute_centers();  // the measures use them next
     std::atomic<bool> inside = true;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.cells.size(), 1024), [&](const auto& r) {
       for (std::size_t c = r.begin(); c != r.end() && inside.load(std::memory_order_relaxed); ++c) {
-        const auto& cell = cells_.cells[c];
-        if (!detail::has_vertex_below(cell, n)) continue;
-        const Point x = weighted_circumcenter<D, D, Scalar>(cell, points_, point_weights_);
+        if (!detail::has_vertex_below(cells_.cells[c], n)) continue;
+        const Point& x = centers_[c];
         for (const auto& h : planes)
           if (h.signed_distance(x) > tol) inside.store(false, std::memory_order_relaxed);
       }
@@ -305,7 +311,7 @@ class PowerDiagram {
   }
   template <class Dom>
     requires(Dom::is_periodic)
-  bool ghosts_still_clip(const Dom& d) const {
+  bool ghosts_still_clip(const Dom& d) {
     const Scalar w_max = *std::max_element(weights_.begin(), weights_.end());
     return periodic_copies_cover(d.lower(), d.upper(), periodic_margin_, w_max);
   }
@@ -404,16 +410,17 @@ class PowerDiagram {
       margin = std::min(Scalar(2) * margin, max_margin);
     }
   }
-  bool periodic_copies_cover(const Point& lo, const Point& hi, Scalar margin, Scalar w_max) const {
+  bool periodic_copies_cover(const Point& lo, const Point& hi, Scalar margin, Scalar w_max) {
     if (cells_.dimension < D) return false;
     for (Index i = 0; i < size(); ++i)
       if (cells_.present[i] && cells_.on_hull[i]) return false;
     // One circumcenter per simplex, checked against each of its real vertices.
+    compute_centers();  // D <= 3: kept for the measures
     std::atomic<bool> covered = true;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.cells.size(), 1024), [&](const auto& r) {
       for (std::size_t k = r.begin(); k != r.end() && covered.load(std::memory_order_relaxed); ++k) {
         const auto& cell = cells_.cells[k];
-        const Point c = weighted_circumcenter<D, D, Scalar>(cell, points_, point_weights_);
+        const Point c = D <= 3 ? centers_[k] : weighted_circumcenter<D, D, Scalar>(cell, points_, point_weights_);
         Scalar dd = std::numeric_limits<Scalar>::max();
         for (int m = 0; m < D; ++m) dd = std::min({dd, c[m] - (lo[m] - margin), (hi[m] + margin) - c[m]});
         for (Index i : cell)
@@ -440,16 +447,24 @@ class PowerDiagram {
   }
 
   // --------------------------------------------------------------- measures
-  void compute_measures() {
-    const Index n = size();
-    cell_measures_.resize(n);
-    if constexpr (D == 2 || D == 3) {  // c_σ once per simplex, for the fast 2D/3D assembly
+  /// D <= 3: c_σ once per simplex of cells_ (for the fast 2D/3D assembly and
+  /// the checks of the ghosts), unless still current.
+  void compute_centers() {
+    if constexpr (D == 2 || D == 3) {
+      if (centers_current_) return;
       centers_.resize(cells_.cells.size());
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.cells.size(), 4096), [&](const auto& r) {
         for (std::size_t c = r.begin(); c != r.end(); ++c)
           centers_[c] = weighted_circumcenter<D, D, Scalar>(cells_.cells[c], points_, point_weights_);
       });
+      centers_current_ = true;
     }
+  }
+
+  void compute_measures() {
+    const Index n = size();
+    cell_measures_.resize(n);
+    compute_centers();
     constexpr Index grain = 256;
     const Index chunks = (n + grain - 1) / grain;
     auto& chunk_facets = chunk_facets_;  // kept: rebuilds reuse the storage
@@ -669,6 +684,7 @@ class PowerDiagram {
   LargeVector<Index> incidence_begin_, incidence_;
   LargeVector<std::uint64_t> crossed_;  // add_ghosts: planes crossed by each cell
   LargeVector<Point> centers_;          // D <= 3: weighted circumcenter of cells_.cells[c]
+  bool centers_current_ = false;        // centers_ match cells_ and the weights (reset where they change)
   std::vector<std::vector<FacetType>> chunk_facets_;  // compute_measures: facets per chunk of sites
   LargeVector<CellMeasures> cell_measures_;           // compute_measures: per internal index
   // results

@@ -192,30 +192,32 @@ bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weig
       if (tc.adjacent[c][p] > Index(c)) stack.push_back({Index(c), p});
   std::vector<std::pair<Index, int>> waiting;  // non-regular edges with a non-convex quadrilateral
   std::size_t flips = 0;
-  // Invariant: every edge neither on the stack nor waiting is locally regular
-  // (a flip pushes the four edges whose triangles it changes).
-  auto locally_regular = [&](Index c, int p) {
+  // The quadrilateral of the edge of cell c opposite its vertex at position p:
+  // c = (x, a, b) counter-clockwise, its neighbour d = (y, b, a) across (a, b).
+  struct Quad {
+    Index d, x, a, b, y;
+  };
+  auto quad = [&](Index c, int p) {
     const Index d = tc.adjacent[std::size_t(c)][p];
-    if (d < 0) return true;
     const auto rc = ccw_from(c, p);
     const auto& sc = tc.cells[std::size_t(c)];
     int pd = 0;
     while (tc.adjacent[std::size_t(d)][pd] != c) ++pd;
-    return power_side(weighted(sc[rc[0]]), weighted(sc[rc[1]]), weighted(sc[rc[2]]),
-                      weighted(tc.cells[std::size_t(d)][pd])) != CGAL::ON_POSITIVE_SIDE;
+    return Quad{d, sc[rc[0]], sc[rc[1]], sc[rc[2]], tc.cells[std::size_t(d)][pd]};
   };
+  // y not strictly inside the power circle of (x, a, b)
+  auto regular = [&](const Quad& q) {
+    return power_side(weighted(q.x), weighted(q.a), weighted(q.b), weighted(q.y)) != CGAL::ON_POSITIVE_SIDE;
+  };
+  // Invariant: every edge neither on the stack nor waiting is locally regular
+  // (a flip pushes the four edges whose triangles it changes).
   while (!stack.empty()) {
     const auto [c, p] = stack.back();
     stack.pop_back();
-    const Index d = tc.adjacent[std::size_t(c)][p];
-    if (d < 0) continue;
-    const auto rc = ccw_from(c, p);
-    const auto& sc = tc.cells[std::size_t(c)];
-    const Index x = sc[rc[0]], a = sc[rc[1]], b = sc[rc[2]];  // c = (x, a, b) counter-clockwise
-    int pd = 0;
-    while (tc.adjacent[std::size_t(d)][pd] != c) ++pd;
-    const Index y = tc.cells[std::size_t(d)][pd];  // d = (y, b, a)
-    if (power_side(weighted(x), weighted(a), weighted(b), weighted(y)) != CGAL::ON_POSITIVE_SIDE) continue;
+    if (tc.adjacent[std::size_t(c)][p] < 0) continue;
+    const Quad q = quad(c, p);
+    if (regular(q)) continue;
+    const auto [d, x, a, b, y] = q;
     if (orientation(bare(x), bare(a), bare(y)) != CGAL::LEFT_TURN ||
         orientation(bare(x), bare(y), bare(b)) != CGAL::LEFT_TURN) {
       waiting.push_back({c, p});  // not convex: a flip next to it may make it so
@@ -236,7 +238,7 @@ bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weig
   // A waiting entry names the edge of cell c opposite position p at the time;
   // if the cell changed since, a flip pushed (and checked) its edges again.
   for (const auto& [c, p] : waiting)
-    if (!locally_regular(c, p)) return false;
+    if (tc.adjacent[std::size_t(c)][p] >= 0 && !regular(quad(c, p))) return false;
   return true;
 }
 }  // namespace detail

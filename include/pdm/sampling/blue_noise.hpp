@@ -7,7 +7,10 @@
 //
 // Thresholds (Algorithm 1, with m = |Ω|^ρ / n and h = (|Ω|/n)^{1/D}):
 //   capacities  ‖∇_w F^ρ‖ = ‖V^ρ - m‖ <= 0.1 m, enforced through the stronger
-//               max_i |V_i^ρ - m| / m <= 0.1 / √n;
+//               max_i |V_i^ρ - m| / m <= 0.1 / √n (the 2-norm criterion alone,
+//               CapacityOptions::residual_tolerance = 0.1, saves ~15% of the
+//               Newton steps but leaves aliased points for the final solve:
+//               regularity is tested on the measures of the last inner solve);
 //   Lloyd       ‖∇_q F^ρ‖ <= 0.02 √n m h, then gradient descent to 0.01 √n m h
 //               (for ρ = 1 in 2D, √n m h = √(n m³)). The thesis writes 0.2 and
 //               0.1, reports ~5 Lloyd + ~10 descent steps and δ_X ∈ [0.71, 0.76];
@@ -68,6 +71,7 @@ struct BlueNoiseResult {
   int factorizations = 0;          ///< Cholesky factorizations of the capacity solves
   int cg_iterations = 0;           ///< their conjugate-gradient iterations
   double seconds_capacity = 0;     ///< time in capacity solves (the rest: position steps, regularity)
+  SolverTimings timings;           ///< where the solves' time went (capacity solves and position steps)
   std::vector<Index> aliased_per_round;
   double max_relative_error = 0;   ///< max_i |V_i^ρ - m| / m at the end
   bool converged = false;          ///< gradient criterion met in the last round
@@ -112,6 +116,7 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
     result.factorizations += cr.factorizations;
     result.cg_iterations += cr.cg_iterations;
     result.seconds_capacity += cr.seconds_capacity;
+    result.timings += cr.timings;
     result.converged = cr.converged;
     result.message = cr.message;
     // Regularity detection (3.4.6) on the local transport costs T_i.
@@ -163,6 +168,7 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   result.factorizations += fr.factorizations;
   result.cg_iterations += fr.cg_iterations;
   result.seconds_capacity += fr.seconds_total;
+  result.timings += fr.timings;
   result.max_relative_error = fr.max_relative_error;
   result.points.assign(pd.sites().begin(), pd.sites().end());
   result.weights.assign(pd.weights().begin(), pd.weights().end());

@@ -37,8 +37,11 @@
 namespace pdm {
 
 struct CapacityOptions {
-  /// Stop when max_i |V_i^ρ - V̄_i| / V̄_i <= tolerance.
+  /// Stop when max_i |V_i^ρ - V̄_i| / V̄_i <= tolerance,
   double tolerance = 1e-10;
+  /// or when ‖V^ρ - V̄‖₂ = ‖∇_w F^ρ‖ (2.20) <= residual_tolerance · mean_i V̄_i
+  /// (Algorithm 1's criterion; 0: off).
+  double residual_tolerance = 0;
   /// Newton iterations, all continuation stages included.
   int max_iterations = 60;
   /// Start from w = 0 instead of the complex's current weights.
@@ -53,6 +56,20 @@ struct CapacityOptions {
   bool throw_on_failure = true;
 };
 
+/// Where a solve's time went, in seconds.
+struct SolverTimings {
+  double update = 0;         ///< complex updates (diagram repairs and rebuilds)
+  double measure = 0;        ///< density measures (exact integration)
+  double assembly = 0;       ///< Laplacians and Hessians
+  double factorization = 0;  ///< Cholesky factorizations
+  double solve = 0;          ///< conjugate gradients and triangular solves
+  SolverTimings& operator+=(const SolverTimings& o) {
+    update += o.update, measure += o.measure, assembly += o.assembly;
+    factorization += o.factorization, solve += o.solve;
+    return *this;
+  }
+};
+
 struct CapacityResult {
   bool converged = false;
   int iterations = 0;              ///< Newton steps taken (accepted)
@@ -65,8 +82,8 @@ struct CapacityResult {
   std::vector<double> error_history;     ///< max relative error before each step, and at the end
   std::vector<double> residual_history;  ///< ‖V̄ - V^ρ‖₂, same points
   std::vector<double> step_history;      ///< accepted damping factor t of each step
-  double seconds_total = 0, seconds_update = 0, seconds_measure = 0, seconds_assembly = 0, seconds_factorization = 0,
-         seconds_solve = 0;
+  double seconds_total = 0;
+  SolverTimings timings;
   std::string message;
 };
 
@@ -162,17 +179,17 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       c.set_weights(std::span<const Scalar>(weights));
       c.update();
     } catch (const numerical_error&) {  // e.g. weights too spread for a periodic diagram
-      result.seconds_update += watch.lap();
+      result.timings.update += watch.lap();
       return false;
     }
-    result.seconds_update += watch.lap();
+    result.timings.update += watch.lap();
     return true;
   };
   const MeasureParts parts = normalized(state.measures.parts | capacity_parts);
   auto measure_now = [&]() {
     watch.lap();
     auto mm = measure(c, density, parts);
-    result.seconds_measure += watch.lap();
+    result.timings.measure += watch.lap();
     return mm;
   };
   if (options.start_from_zero && !update(w))
@@ -237,6 +254,8 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     }
     add_floor(mm, floor);
     const Scalar eps0 = Scalar(0.5) * std::min(*std::min_element(tgt.begin(), tgt.end()), min_mass(mm.mass));
+    const Scalar residual_tol =
+        Scalar(options.residual_tolerance) * std::accumulate(tgt.begin(), tgt.end(), Scalar(0)) / Scalar(n);
     Scalar norm = residual_norm(mm.mass, tgt);
     for (;;) {
       const Scalar err = max_error(mm.mass, tgt);
@@ -244,7 +263,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
         result.error_history.push_back(double(err));
         result.residual_history.push_back(double(norm));
       }
-      if (err <= tol) return Outcome::converged;
+      if (err <= tol || norm <= residual_tol) return Outcome::converged;
       if (result.iterations >= options.max_iterations) return Outcome::out_of_iterations;
       // (2.22) ½Δ^ρ δw = V̄ - V^ρ, one weight pinned per component.
       watch.lap();
@@ -280,15 +299,18 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
         }
         h.makeCompressed();
       }
-      result.seconds_assembly += watch.lap();
+      result.timings.assembly += watch.lap();
       // Nearby systems: CG preconditioned by the last factor, or a new one.
       // Inexact Newton: a linear residual of 1% of the capacity tolerance
-      // (between 1e-10 and 1e-4) costs no Newton steps.
+      // (relative, or of residual_tol against ‖V̄ - V^ρ‖; between 1e-10 and
+      // 1e-4) costs no Newton steps.
       Vector dw;
       const int factorizations = solver.factorizations();
-      const Scalar forcing = std::clamp(Scalar(1e-2) * tol, Scalar(1e-10), Scalar(1e-4));
+      const Scalar forcing =
+          std::clamp(Scalar(1e-2) * std::max(tol, residual_tol > 0 ? residual_tol / norm : Scalar(0)), Scalar(1e-10),
+                     Scalar(1e-4));
       const bool solved = solver.solve_near(h, rhs, dw, forcing);
-      (solver.factorizations() > factorizations ? result.seconds_factorization : result.seconds_solve) += watch.lap();
+      (solver.factorizations() > factorizations ? result.timings.factorization : result.timings.solve) += watch.lap();
       if (!solved) return Outcome::stalled;
       // Kitagawa-Mérigot-Thibert damping.
       const std::vector<Scalar> w0 = w;

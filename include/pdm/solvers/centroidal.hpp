@@ -21,6 +21,7 @@
 #include <variant>
 #include <vector>
 
+#include "pdm/domain/halfspace.hpp"
 #include "pdm/solvers/capacity.hpp"
 #include "pdm/solvers/energy.hpp"
 
@@ -53,6 +54,7 @@ struct CentroidalResult {
   std::vector<double> energy_history;    ///< F^ρ before each step, and at the end
   std::vector<double> gradient_history;  ///< ‖∇_q F^ρ‖ / (√n m h), same points
   double seconds_total = 0, seconds_capacity = 0;
+  SolverTimings timings;                 ///< capacity solves and position steps together
   std::string message;
 };
 
@@ -73,11 +75,8 @@ bool place_sites(const C& c, Points& q) {
             }
           } else {
             const auto planes = d.halfspaces();
-            for (const auto& p : q) {
-              if (!is_finite(p) || !d.contains(p)) return false;
-              for (const auto& h : planes)
-                if (!(h.signed_distance(p) < 0)) return false;
-            }
+            for (const auto& p : q)
+              if (site_placement(d, planes, p) != SitePlacement::inside) return false;
           }
           return true;
         },
@@ -132,15 +131,20 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
   // measures; false if q is not admissible.
   auto move_to = [&](PointList<D, Scalar> q, bool remeasure = true) {
     if (!detail::place_sites(c, q)) return false;
+    detail::Stopwatch watch;
     try {
       c.set_sites(std::span<const Point>(q));
       c.update();
     } catch (const invalid_input&) {  // e.g. two sites collapsed onto each other
+      result.timings.update += watch.lap();
       return false;
     } catch (const numerical_error&) {
+      result.timings.update += watch.lap();
       return false;
     }
+    result.timings.update += watch.lap();
     if (remeasure) m = measure(c, density, parts);
+    result.timings.measure += watch.lap();
     return true;
   };
   auto energy = [&]() { return capacity_energy(c, m, tspan); };
@@ -169,6 +173,7 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
       result.capacity_iterations += r.iterations;
       result.factorizations += r.factorizations;
       result.cg_iterations += r.cg_iterations;
+      result.timings += r.timings;
       result.seconds_capacity += cap.lap();
     }
     measured = true;
@@ -202,6 +207,7 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
       Vector dir = -g;
       bool newton_step = false;
       if (newton) {
+        detail::Stopwatch watch;
         SparseMatrix<Scalar> h = sites_hessian(c, m);
         for (Index i = 0; i < n; ++i)
           if (!(m.mass[i] > 0))
@@ -212,9 +218,13 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
         SpdSolver<Scalar> solver;
         SparseMatrix<Scalar> id(h.rows(), h.cols());
         id.setIdentity();
+        result.timings.assembly += watch.lap();
         for (Scalar shift = 0; shift <= diag; shift = shift == 0 ? Scalar(1e-8) * diag : shift * 10) {
-          if (!solver.factorize(SparseMatrix<Scalar>(h + shift * id))) continue;
+          const bool factorized = solver.factorize(SparseMatrix<Scalar>(h + shift * id));
+          result.timings.factorization += watch.lap();
+          if (!factorized) continue;
           const Vector step = solver.solve(-g);
+          result.timings.solve += watch.lap();
           if (step.allFinite() && step.dot(g) < 0) {
             dir = step;
             newton_step = true;
