@@ -133,13 +133,80 @@ TEST(PowerRepair, CocircularGridMatchesAFreshBuildOnBothPaths) {
   check_repair(pdm::Box<2>(), q, V<2>::Zero(), 78);
 }
 
-TEST(PowerRepair, MovingTheSitesAlwaysRebuilds) {
+namespace {
+/// Random sites at least h/2 apart (torus distances on a torus): with small
+/// weights no site is hidden, so that the repair is possible.
+pdm::PointList<2> spaced_sites_in(const pdm::AnyDomain<2>& domain, int n, std::uint64_t seed) {
+  const double area = std::visit([](const auto& d) { return double(d.volume()); }, domain);
+  const double min_d = 0.5 * std::sqrt(area / n);
+  const bool torus = std::visit([](const auto& d) { return std::decay_t<decltype(d)>::is_periodic; }, domain);
+  pdm::PointList<2> q;
+  for (const auto& x : random_sites_in(domain, 20 * n, seed)) {
+    bool far = true;
+    for (const auto& y : q) {
+      V<2> d = (x - y).cwiseAbs();
+      if (torus) d = d.cwiseMin(V<2>::Ones() - d);
+      if (d.norm() < min_d) far = false;
+    }
+    if (far) q.push_back(x);
+    if (int(q.size()) == n) break;
+  }
+  return q;
+}
+
+/// Site walks of growing size (in units of h), at fixed random weights: small
+/// moves are repaired (the points move with their ghosts, then flips), large
+/// ones invert triangles or move cells across ∂Ω and need the rebuild.
+template <class Dom>
+void check_moves(const Dom& domain, pdm::PointList<2> q, const V<2>& period, std::uint64_t seed) {
+  const Index n = Index(q.size());
+  const double h = std::sqrt(domain.volume() / double(n));
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0, 1);
+  std::vector<double> w(q.size());
+  for (auto& x : w) x = 0.01 * h * h * gauss(rng);
+  pdm::PowerDiagram<2> pd(domain, q, w);
+  const pdm::AnyDomain<2> any(domain);
+  std::size_t updates = 0;
+  for (double size : {1e-3, 1e-2, 0.03, 0.3, 1.0}) {
+    for (int step = 0; step < 3; ++step) {
+      for (auto& x : q) {
+        pdm::PointList<2> trial{V<2>(x + size * h * V<2>(gauss(rng), gauss(rng)))};
+        if (pdm::detail::place_sites(pd, trial)) x = trial[0];  // wrapped on a torus; kept if it left Ω
+      }
+      pd.set_sites(q);
+      pd.update();
+      ++updates;
+      SCOPED_TRACE("moves of " + std::to_string(size) + " h, step " + std::to_string(step));
+      expect_same_diagram(pd, pdm::PowerDiagram<2>(domain, q, w), period);
+    }
+  }
+  EXPECT_GE(pd.repaired_updates(), 4u) << "the small moves are repaired";
+  EXPECT_LT(pd.repaired_updates(), updates) << "the large moves rebuild";
+}
+}  // namespace
+
+TEST(PowerRepair, MovedSitesMatchAFreshBuildOnBothPaths) {
+  check_moves(pdm::Box<2>(), spaced_sites_in(pdm::Box<2>(), 1500, 77), V<2>::Zero(), 78);
+  check_moves(pdm::PeriodicBox<2>(), spaced_sites_in(pdm::PeriodicBox<2>(), 1500, 79), V<2>(1, 1), 80);
+  const pdm::ConvexPolytope<2> triangle({{V<2>(-1, 0), 0}, {V<2>(0, -1), 0}, {V<2>(1, 1), 1}});
+  check_moves(triangle, spaced_sites_in(triangle, 1500, 81), V<2>::Zero(), 82);
+}
+
+TEST(PowerRepair, CoincidingSitesAreRejectedAndFarMovesRebuild) {
   const pdm::Box<2> box;
-  auto q = random_sites_in(box, 500, 77);
+  auto q = random_sites_in(box, 200, 83);
   pdm::PowerDiagram<2> pd(box, q);
-  for (auto& x : q) x *= 0.999;
+  const auto before = q;
+  q[7] = q[3];
+  EXPECT_THROW(pd.set_sites(q), pdm::invalid_input);
+  EXPECT_EQ(pd.site(7), before[7]) << "a rejected set_sites keeps the sites";
+  q[7] = before[7];
+  // A site moved far (across others) rebuilds and matches a fresh build.
+  q[7] = V<2>(q[7][0] < 0.5 ? 0.95 : 0.05, q[7][1] < 0.5 ? 0.95 : 0.05);
   pd.set_sites(q);
+  const std::size_t repaired = pd.repaired_updates();
   pd.update();
-  EXPECT_EQ(pd.repaired_updates(), 0u);
+  EXPECT_EQ(pd.repaired_updates(), repaired);
   expect_same_diagram(pd, pdm::PowerDiagram<2>(box, q), V<2>::Zero());
 }

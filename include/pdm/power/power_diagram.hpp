@@ -14,8 +14,10 @@
 //  3. the measures, by the flag decomposition of core/flag_measures.hpp, one
 //     independent task per site (TBB), in an order that the input fixes, so
 //     results are bitwise independent of the number of threads.
-// In 2D, new weights alone (set_weights + update) repair the last
-// triangulation by edge flips instead of rebuilding it (repair_triangulation).
+// In 2D, update() after new weights or sites (same number of sites) repairs
+// the last triangulation by edge flips instead of rebuilding it
+// (repair_triangulation): moved sites move their ghosts, and four far frame
+// points keep the triangulation's convex hull fixed.
 // Internally the sites are numbered in Morton (Z-curve) order, so that the
 // cells around nearby sites are nearby in memory; every public index is the
 // caller's.
@@ -102,17 +104,17 @@ class PowerDiagram {
   }
   void set_sites(std::span<const Point> q) {
     validate_sites(q);
-    sort_spatially(q);
+    sorted_order_ = sort_spatially(q);  // adopted by the next rebuild; a repair keeps the last order
     sites_.assign(q.begin(), q.end());
     sites_changed_ = true;
     if (weights_.size() != sites_.size()) weights_.assign(sites_.size(), Scalar(0));
   }
   /// Recomputes the diagram and all measures for the current sites and
-  /// weights. In 2D, after set_weights alone, the last triangulation is first
-  /// repaired by edge flips (detail::flip_to_regular), which is several times
-  /// faster than a rebuild when the weights moved little (Newton steps); it
-  /// falls back on the rebuild whenever flips cannot do it alone. Both give
-  /// the same diagram.
+  /// weights. In 2D the last triangulation is first repaired by edge flips
+  /// (detail::flip_to_regular), which is several times faster than a rebuild
+  /// when the weights (Newton steps) or the sites (Lloyd steps, with the same
+  /// number of sites) moved little; it falls back on the rebuild whenever
+  /// flips cannot do it alone. Both give the same diagram.
   void update();
   /// How many update() calls repaired the last triangulation instead of
   /// rebuilding it (for benchmarks and tests).
@@ -169,9 +171,9 @@ class PowerDiagram {
     if (q.empty()) throw invalid_input("PowerDiagram: no sites");
     std::visit([&](const auto& d) { check_inside(d, q); }, domain_);
   }
-  /// order_: the sites in Morton order of their coordinates in the bounding
-  /// box (ties by index), which also brings coinciding sites together.
-  void sort_spatially(std::span<const Point> q) {
+  /// The sites in Morton order of their coordinates in the bounding box (ties
+  /// by index), which also brings coinciding sites together (invalid_input).
+  static std::vector<Index> sort_spatially(std::span<const Point> q) {
     const Index n = Index(q.size());
     Point lo = q[0], hi = q[0];
     for (const auto& p : q) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
@@ -198,12 +200,9 @@ class PowerDiagram {
                                 std::to_string(key[v].second) + " coincide at " + to_string(q[key[u].second]));
       a = b;
     }
-    order_.resize(q.size());
-    rank_.resize(q.size());
-    for (Index k = 0; k < n; ++k) {
-      order_[k] = key[k].second;
-      rank_[key[k].second] = k;
-    }
+    std::vector<Index> order(q.size());
+    for (Index k = 0; k < n; ++k) order[k] = key[k].second;
+    return order;
   }
   template <class Dom>
   static void check_inside(const Dom& d, std::span<const Point> q) {
@@ -245,6 +244,9 @@ class PowerDiagram {
       point_weights_[k] = weights_[order_[k]];
       origin_[k] = source_[k] = k;
     }
+    ghost_plane_.clear();
+    ghost_shift_.clear();
+    framed_ = false;
     rt_.clear();
     rt_.insert(std::span<const Point>(points_), std::span<const Scalar>(point_weights_), 0, parallel());
     rt_.extract(cells_, n, detail::keep_all, /*adjacency=*/false);  // enough to place the ghosts
@@ -254,13 +256,36 @@ class PowerDiagram {
   }
 
   /// A ghost copying the weight of internal site `source`; origin: see origin_.
-  void add_ghost(const Point& p, Index source, Index origin) {
+  /// 2D: four points far outside Ω and every ghost (8 times Ω's size away),
+  /// the corners of the triangulation's convex hull, which then never changes
+  /// when the sites move a little (repair_triangulation). They never own
+  /// anything near Ω, so they change no measure.
+  void add_frame() {
+    const auto [lo, hi] = std::visit([](const auto& d) { return std::pair<Point, Point>(d.lower(), d.upper()); }, domain_);
+    const Point c = (lo + hi) / 2;
+    const Scalar r = Scalar(8) * (hi - lo).maxCoeff();
+    for (const Point& corner : {Point(-1, -1), Point(1, -1), Point(1, 1), Point(-1, 1)}) {
+      const Index g = Index(points_.size());
+      add_ghost(c + r * corner, 0, -1, fixed_ghost, Point::Zero());
+      source_[std::size_t(g)] = g;  // its own weight, 0
+      point_weights_[std::size_t(g)] = 0;
+    }
+    framed_ = true;
+  }
+  static constexpr int fixed_ghost = -2;  // ghost_plane_ of a frame point
+  /// plane: the mirror's hyperplane in the domain's halfspaces(), or -1 for a
+  /// periodic copy at points_[source] + shift (moved sites move their ghosts).
+  void add_ghost(const Point& p, Index source, Index origin, int plane, const Point& shift) {
+    ghost_plane_.push_back(plane);
+    ghost_shift_.push_back(shift);
     points_.push_back(p);
     point_weights_.push_back(point_weights_[source]);
     origin_.push_back(origin);
     source_.push_back(source);
   }
   void insert_ghosts_from(Index first) {
+    if constexpr (D == 2)
+      if (!framed_) add_frame();
     const Index total = Index(points_.size());
     rt_.insert(std::span<const Point>(points_).subspan(first), std::span<const Scalar>(point_weights_).subspan(first),
                first, parallel());
@@ -269,17 +294,20 @@ class PowerDiagram {
     centers_current_ = false;
   }
 
-  /// 2D, new weights only: the last triangulation, with the ghosts' weights
-  /// updated, flipped to regularity. False (then the caller rebuilds) when a
-  /// point was hidden (it might have to appear), when flips alone cannot do it,
-  /// or when the ghosts no longer clip every cell to the domain.
+  /// 2D: the last triangulation, with the points (when the sites moved) and
+  /// weights updated, flipped to regularity. False (then the caller rebuilds)
+  /// when the number of sites changed, when a point was hidden (it might have
+  /// to appear), when a moved point left its cells (is_embedded), when flips
+  /// alone cannot do it, or when the ghosts no longer clip every cell to the
+  /// domain.
   bool repair_triangulation() {
     if constexpr (D != 2) {
       return false;
     } else {
-      if (cells_.dimension != 2 || cells_.adjacent.empty()) return false;
+      if (cells_.dimension != 2 || cells_.adjacent.empty() || Index(order_.size()) != size()) return false;
       for (char present : cells_.present)
         if (!present) return false;
+      if (sites_changed_ && !std::visit([&](const auto& d) { return move_points(d); }, domain_)) return false;
       for (Index k = 0; k < size(); ++k) point_weights_[k] = weights_[order_[k]];
       for (std::size_t g = std::size_t(size()); g < points_.size(); ++g) point_weights_[g] = point_weights_[source_[g]];
       centers_current_ = false;
@@ -287,6 +315,23 @@ class PowerDiagram {
       build_incidence();
       return std::visit([&](const auto& d) { return ghosts_still_clip(d); }, domain_);
     }
+  }
+  /// The sites at their new positions, in the internal order of the last
+  /// build, and their ghosts with them; true if the triangulation still is one.
+  template <class Dom>
+  bool move_points(const Dom& d) {
+    std::vector<HalfSpace<D, Scalar>> planes;
+    if constexpr (!Dom::is_periodic) planes = d.halfspaces();
+    const Index n = size();
+    for (Index k = 0; k < n; ++k) points_[k] = sites_[order_[k]];
+    for (std::size_t g = std::size_t(n); g < points_.size(); ++g) {
+      const std::size_t k = g - std::size_t(n);
+      if (ghost_plane_[k] == fixed_ghost) continue;
+      const Point& p = points_[source_[g]];
+      points_[g] = ghost_plane_[k] >= 0 ? planes[std::size_t(ghost_plane_[k])].reflect(p) : Point(p + ghost_shift_[k]);
+    }
+    centers_current_ = false;
+    return detail::is_embedded(cells_, points_);
   }
   /// Convex domains: every real cell lies in Ω, i.e. the circumcenters of the
   /// triangles around real sites are not beyond any bounding hyperplane (see
@@ -350,7 +395,7 @@ class PowerDiagram {
       const bool all = cells_.on_hull[i] || cells_.dimension < D;
       for (std::size_t p = 0; p < planes.size(); ++p)
         if (all || (crossed_[std::size_t(i) * words + p / 64] >> (p % 64) & 1))
-          add_ghost(planes[p].reflect(points_[i]), i, -1);
+          add_ghost(planes[p].reflect(points_[i]), i, -1, int(p), Point::Zero());
     }
     insert_ghosts_from(n);
   }
@@ -394,7 +439,7 @@ class PowerDiagram {
             // added_margin. The first round adds every copy, also those on an
             // upper face (the sites themselves lie in [lo, hi)).
             const bool inserted = added_margin > 0 && dist_out(added_margin) >= 0;
-            if (dist_out(margin) >= 0 && !inserted) add_ghost(y, i, i);
+            if (dist_out(margin) >= 0 && !inserted) add_ghost(y, i, i, -1, t);
           }
         int k = 0;
         while (k < D && ++z[k] > reach) z[k++] = -reach;
@@ -675,8 +720,12 @@ class PowerDiagram {
   LargeVector<Scalar> point_weights_;
   std::vector<Index> origin_;  // (internal indices)
   std::vector<Index> source_;  // every point: the internal site whose weight it carries
+  std::vector<int> ghost_plane_;      // per ghost (points_[n + k]): its mirror plane, -1 for a periodic copy, fixed_ghost
+  bool framed_ = false;               // 2D: add_frame done for this build
+  PointList<D, Scalar> ghost_shift_;  // per ghost: a periodic copy's translation
   Scalar periodic_margin_ = 0;  // periodic box: the copies cover the box grown by this
-  bool sites_changed_ = true;   // set_sites since the last update (no repair then)
+  bool sites_changed_ = true;   // set_sites since the last update (a repair moves the points first)
+  std::vector<Index> sorted_order_;  // set_sites: the sites' Morton order, for the next rebuild
   std::size_t repaired_updates_ = 0;
   std::vector<Index> order_, rank_;  // internal index -> caller's, and back
   RegularTriangulation<D, Traits> rt_;
@@ -697,10 +746,17 @@ class PowerDiagram {
 
 template <int D, class Traits>
 void PowerDiagram<D, Traits>::update() {
-  if (!sites_changed_ && repair_triangulation())
+  if (repair_triangulation()) {
     ++repaired_updates_;
-  else
+  } else {
+    if (!sorted_order_.empty()) {  // the order of the sites set last
+      order_ = std::move(sorted_order_);
+      sorted_order_.clear();
+      rank_.resize(order_.size());
+      for (Index k = 0; k < Index(order_.size()); ++k) rank_[order_[k]] = k;
+    }
     build_triangulation();
+  }
   sites_changed_ = false;
   compute_measures();
 }

@@ -18,8 +18,15 @@
 #include <CGAL/Triangulation_full_cell.h>
 #include <CGAL/spatial_sort.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
 #include <limits>
 #include <memory>
 #include <span>
@@ -131,6 +138,56 @@ bool has_vertex_below(const std::array<Index, N>& c, Index keep_below) {
   for (Index v : c)
     if (v < keep_below) return true;
   return false;
+}
+
+/// 2D: whether `tc` (every finite cell, with adjacency), its vertices moved to
+/// `points`, is still a triangulation of their convex hull: every cell keeps
+/// its orientation (exact test), and the boundary is one convex polygon
+/// turning once around. Then every point inside is covered exactly once (a
+/// simplicial map of a disk with positively oriented triangles, whose boundary
+/// winds once around each inside point, is an embedding), so no two vertices
+/// coincide and Lawson's flips apply.
+template <class Points>
+bool is_embedded(const TriangulationCells<2>& tc, const Points& points) {
+  using K = CGAL::Epick;
+  const auto orientation = K().orientation_2_object();
+  auto point = [&](Index v) { return K::Point_2(points[v][0], points[v][1]); };
+  std::atomic<bool> oriented = true;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tc.cells.size(), 4096), [&](const auto& r) {
+    for (std::size_t c = r.begin(); c != r.end() && oriented.load(std::memory_order_relaxed); ++c) {
+      const auto& s = tc.cells[c];
+      const auto expected = tc.orientation[c] > 0 ? CGAL::LEFT_TURN : CGAL::RIGHT_TURN;
+      if (orientation(point(s[0]), point(s[1]), point(s[2])) != expected)
+        oriented.store(false, std::memory_order_relaxed);
+    }
+  });
+  if (!oriented.load()) return false;
+  // Boundary edges a -> b, the cell on their left.
+  std::unordered_map<Index, Index> next;
+  for (std::size_t c = 0; c < tc.cells.size(); ++c)
+    for (int p = 0; p < 3; ++p) {
+      if (tc.adjacent[c][p] >= 0) continue;
+      const int a = tc.orientation[c] > 0 ? (p + 1) % 3 : (p + 2) % 3, b = 3 - p - a;
+      if (!next.emplace(tc.cells[c][a], tc.cells[c][b]).second) return false;
+    }
+  if (next.empty()) return false;
+  const Index start = next.begin()->first;
+  Index a = start, b = next.begin()->second;
+  double turning = 0;
+  std::size_t edges = 0;
+  do {
+    const auto it = next.find(b);
+    if (it == next.end()) return false;
+    const Index c = it->second;
+    const auto o = orientation(point(a), point(b), point(c));
+    const double d1x = points[b][0] - points[a][0], d1y = points[b][1] - points[a][1];
+    const double d2x = points[c][0] - points[b][0], d2y = points[c][1] - points[b][1];
+    const double dot = d1x * d2x + d1y * d2y;
+    if (o == CGAL::RIGHT_TURN || (o == CGAL::COLLINEAR && !(dot > 0))) return false;  // reflex, or turning back
+    turning += std::atan2(d1x * d2y - d1y * d2x, dot);
+    a = b, b = c;
+  } while (++edges < next.size() && a != start);
+  return a == start && edges == next.size() && std::abs(turning - 2 * std::numbers::pi) < 1;
 }
 
 /// 2D: turns `tc` (every finite cell extracted, with adjacency) into the
