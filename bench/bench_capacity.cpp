@@ -16,6 +16,7 @@
 #include "pdm/density/image.hpp"
 #include "pdm/power/power_diagram.hpp"
 #include "pdm/instances.hpp"  // the diagrams and solvers are compiled once, in pdm_instances
+#include "pdm/operators/operators.hpp"
 #include "pdm/solvers/capacity.hpp"
 
 namespace {
@@ -52,12 +53,16 @@ pdm::ImageDensity test_image(int size) {
   return pdm::ImageDensity(size, size, std::move(v), pdm::Vec<2>(0, 0), pdm::Vec<2>(1, 1));
 }
 
+using LinearSolver = pdm::CapacityOptions::LinearSolver;
+
 template <int D, class Rho>
-void run(benchmark::State& state, bool ratio_targets, const Rho& rho) {
+void run(benchmark::State& state, bool ratio_targets, const Rho& rho,
+         LinearSolver linear_solver = LinearSolver::automatic) {
   const long n = state.range(0);
   const auto sites = uniform_sites<D>(n, 1.0, 1);
   pdm::CapacityOptions opt;
   opt.tolerance = 1e-9;
+  opt.linear_solver = linear_solver;
   pdm::CapacityResult r;
   double build = 0;
   for (auto _ : state) {
@@ -81,16 +86,65 @@ void run(benchmark::State& state, bool ratio_targets, const Rho& rho) {
   state.counters["build_s"] = build;
   state.counters["iter_s"] = r.seconds_total / std::max(1, r.iterations);
   state.counters["iter_per_build"] = r.seconds_total / std::max(1, r.iterations) / build;
-  state.counters["factor_s"] = r.timings.factorization;
+  state.counters["precond_s"] = r.timings.preconditioner;
+  state.counters["linsolve_s"] = r.timings.solve;
   state.counters["update_s"] = r.timings.update;
   state.counters["measure_s"] = r.timings.measure;
   state.counters["analyses"] = r.symbolic_analyses;
   state.counters["factorizations"] = r.factorizations;
+  state.counters["mg_setups"] = r.multigrid_setups;
   state.counters["cg"] = r.cg_iterations;
 }
 
+/// One Newton system (2.22) of a Voronoi diagram of n random sites, solved
+/// to 1e-10 relative residual from scratch: a Cholesky factorization and
+/// solve, or a multigrid set-up and preconditioned CG.
+template <int D>
+void BM_NewtonSystem(benchmark::State& state) {
+  const long n = state.range(0);
+  const auto preconditioner = state.range(1) ? pdm::Preconditioner::multigrid : pdm::Preconditioner::cholesky;
+  pdm::PowerDiagram<D> pd(pdm::Box<D>(), uniform_sites<D>(n, 1.0, 1));
+  Eigen::SparseMatrix<double> h = pdm::laplacian(pd);
+  h *= 0.5;
+  h.coeffRef(0, 0) *= 2;  // one weight pinned
+  h.makeCompressed();
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g;
+  Eigen::VectorXd b(n);
+  for (auto& x : b) x = g(rng);
+  b.array() -= b.mean();
+  Eigen::VectorXd x;
+  int cg = 0, levels = 0;
+  double complexity = 0;
+  for (auto _ : state) {
+    pdm::SpdSolver<double> solver(preconditioner);
+    if (!solver.solve_near(h, b, x, 1e-10)) state.SkipWithError("not positive definite");
+    cg = solver.cg_iterations();
+    levels = solver.multigrid().levels();
+    complexity = solver.multigrid().operator_complexity();
+    state.counters["setup_s"] = solver.setup_seconds();
+    state.counters["solve_s"] = solver.solve_seconds();
+  }
+  state.counters["cg"] = cg;
+  state.counters["levels"] = levels;
+  state.counters["complexity"] = complexity;
+  state.counters["residual"] = (h * x - b).norm() / b.norm();
+}
+BENCHMARK(BM_NewtonSystem<2>)
+    ->ArgsProduct({{10000, 100000, 1000000}, {0, 1}})
+    ->ArgNames({"n", "multigrid"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_NewtonSystem<3>)
+    ->ArgsProduct({{10000, 100000}, {0, 1}})
+    ->ArgNames({"n", "multigrid"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 void BM_Capacity2D_Equal(benchmark::State& s) { run<2>(s, false, pdm::Uniform{}); }
 void BM_Capacity2D_Ratio10(benchmark::State& s) { run<2>(s, true, pdm::Uniform{}); }
+void BM_Capacity2D_Equal_Cholesky(benchmark::State& s) { run<2>(s, false, pdm::Uniform{}, LinearSolver::cholesky); }
+void BM_Capacity2D_Equal_Multigrid(benchmark::State& s) { run<2>(s, false, pdm::Uniform{}, LinearSolver::multigrid); }
 void BM_Capacity2D_Image_Equal(benchmark::State& s) { run<2>(s, false, test_image(1024)); }
 void BM_Capacity2D_Image_Ratio10(benchmark::State& s) { run<2>(s, true, test_image(1024)); }
 void BM_Capacity3D_Equal(benchmark::State& s) { run<3>(s, false, pdm::Uniform{}); }
@@ -100,6 +154,9 @@ void BM_Capacity3D_Ratio10(benchmark::State& s) { run<3>(s, true, pdm::Uniform{}
 
 BENCHMARK(BM_Capacity2D_Equal)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Capacity2D_Equal)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Capacity2D_Equal_Cholesky)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Capacity2D_Equal_Multigrid)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Capacity2D_Equal_Multigrid)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Capacity2D_Ratio10)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Capacity2D_Ratio10)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Capacity2D_Image_Equal)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();

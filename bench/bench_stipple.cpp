@@ -63,7 +63,7 @@ void report(benchmark::State& state, const pdm::BlueNoiseResult<D>& r) {
   state.counters["cap_s"] = r.seconds_capacity;
   state.counters["update_s"] = r.timings.update;
   state.counters["measure_s"] = r.timings.measure;
-  state.counters["linear_s"] = r.timings.assembly + r.timings.factorization + r.timings.solve;
+  state.counters["linear_s"] = r.timings.assembly + r.timings.preconditioner + r.timings.solve;
 }
 
 void BM_Stipple(benchmark::State& state) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 
 #include "pdm/power/power_diagram.hpp"
 #include "pdm/solvers/capacity.hpp"
@@ -109,6 +110,46 @@ TEST(Capacity, OneToTenAndOneToHundredTargets) {
       EXPECT_LE(r.iterations, 10) << history(r);
     }
   }
+}
+
+/// The same solve with the Newton systems preconditioned by multigrid and by
+/// Cholesky factors: both converge quadratically to the same weights (up to
+/// the additive gauge), the multigrid one without any factorization.
+template <int D, class Rho>
+void expect_multigrid_matches_cholesky(const auto& domain, int n, const Rho& rho) {
+  const auto sites = pdm_test::random_sites<D>(n, 31);
+  pdm::PowerDiagram<D> probe(domain, sites);
+  const double total = pdm::measure(probe, rho, pdm::MeasureParts::mass).total_mass();
+  const auto targets = ratio_targets(n, 10, total, 32);
+  std::vector<std::vector<double>> weights;
+  for (auto solver : {pdm::CapacityOptions::LinearSolver::multigrid, pdm::CapacityOptions::LinearSolver::cholesky}) {
+    pdm::PowerDiagram<D> pd(domain, sites);
+    pdm::CapacityOptions options;
+    options.linear_solver = solver;
+    const auto r = pdm::solve_capacities(pd, std::span<const double>(targets), rho, options);
+    EXPECT_TRUE(r.converged);
+    EXPECT_LE(r.max_relative_error, 1e-10);
+    expect_quadratic_tail(r);
+    if (solver == pdm::CapacityOptions::LinearSolver::multigrid) {
+      EXPECT_GE(r.multigrid_setups, 1);
+      EXPECT_EQ(r.factorizations, 0);
+      ::testing::Test::RecordProperty("multigrid_cg_iterations_" + std::to_string(D) + "d", r.cg_iterations);
+    } else {
+      EXPECT_EQ(r.multigrid_setups, 0);
+    }
+    std::vector<double> w(pd.weights().begin(), pd.weights().end());
+    const double mean = std::accumulate(w.begin(), w.end(), 0.0) / n;
+    for (double& x : w) x -= mean;
+    weights.push_back(w);
+  }
+  const double h2 = std::pow(1.0 / n, 2.0 / D);  // weights are O(h²)
+  for (int i = 0; i < n; ++i) ASSERT_NEAR(weights[0][i], weights[1][i], 1e-8 * h2) << "cell " << i;
+}
+
+TEST(Capacity, MultigridAndCholeskyReachTheSameWeights) {
+  expect_multigrid_matches_cholesky<2>(pdm::Box<2>(), 4000, pdm::Uniform{});
+  expect_multigrid_matches_cholesky<2>(pdm::Box<2>(), 3000, pdm_test::random_image(40, 33, 0.2));
+  expect_multigrid_matches_cholesky<3>(pdm::Box<3>(), 2000, pdm::Uniform{});
 }
 
 TEST(Capacity, ThreeDimensionsBoxAndTorus) {
@@ -272,8 +313,8 @@ TEST(Capacity, StopsOnTheResidualCriterionOfAlgorithm1) {
   EXPECT_GT(t.update, 0);
   EXPECT_GT(t.measure, 0);
   EXPECT_GT(t.assembly, 0);
-  EXPECT_GT(t.factorization + t.solve, 0);
-  EXPECT_LE(t.update + t.measure + t.assembly + t.factorization + t.solve, r.seconds_total);
+  EXPECT_GT(t.preconditioner + t.solve, 0);
+  EXPECT_LE(t.update + t.measure + t.assembly + t.preconditioner + t.solve, r.seconds_total);
 }
 
 TEST(Capacity, RejectsInconsistentTargets) {

@@ -137,7 +137,7 @@ TEST(Centroidal, AlternatingWithCapacitiesGivesCapacityConstrainedCentroidalDiag
   const auto& t = r.timings;
   EXPECT_GT(t.update, 0);
   EXPECT_GT(t.measure, 0);
-  EXPECT_LE(t.update + t.measure + t.assembly + t.factorization + t.solve, r.seconds_total);
+  EXPECT_LE(t.update + t.measure + t.assembly + t.preconditioner + t.solve, r.seconds_total);
   // The capacities were enforced before the last gradient evaluation.
   const auto m = pdm::measure(pd, image);
   const double target = image.total_mass() / pd.size();

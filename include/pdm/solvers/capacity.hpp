@@ -6,11 +6,14 @@
 //
 //   ½Δ^ρ δw = V̄ - V^ρ                                        (2.22)
 //
-// solved by sparse Cholesky (SpdSolver: CHOLMOD, or Eigen's LDLT), the
+// solved by conjugate gradients preconditioned by a sparse Cholesky factor
+// (SpdSolver: CHOLMOD, or Eigen's LDLT) or, for large n, by an aggregation
+// multigrid cycle (multigrid.hpp), the
 // additive gauge fixed by pinning one weight per connected component, and the
 // step damped by the rule of Kitagawa, Mérigot & Thibert (JEMS 2019): t = 1,
 // halved until every cell keeps a mass >= ε0 = ½ min(min V̄, min V^ρ(w_0)) and
-// ‖V̄ - V^ρ‖ has decreased by the factor (1 - t/2). This converges globally
+// ‖V̄ - V^ρ‖ has decreased by the factor (1 - t/2) (or, for t = 1, the max
+// relative error by 2: at the round-off floor of ‖V̄ - V^ρ‖). This converges globally
 // (for a density whose support is connected) and quadratically near the
 // solution.
 //
@@ -54,6 +57,10 @@ struct CapacityOptions {
   /// Throw pdm::numerical_error when the solve does not converge (otherwise
   /// return with converged = false and a message).
   bool throw_on_failure = true;
+  /// Preconditioner of the Newton systems: `automatic` takes multigrid from
+  /// multigrid_threshold cells on, Cholesky factors below.
+  enum class LinearSolver { automatic, cholesky, multigrid } linear_solver = LinearSolver::automatic;
+  Index multigrid_threshold = 10000;
 };
 
 /// Where a solve's time went, in seconds.
@@ -61,11 +68,11 @@ struct SolverTimings {
   double update = 0;         ///< complex updates (diagram repairs and rebuilds)
   double measure = 0;        ///< density measures (exact integration)
   double assembly = 0;       ///< Laplacians and Hessians
-  double factorization = 0;  ///< Cholesky factorizations
-  double solve = 0;          ///< conjugate gradients and triangular solves
+  double preconditioner = 0;  ///< Cholesky factorizations and multigrid set-ups
+  double solve = 0;           ///< conjugate gradients and triangular solves
   SolverTimings& operator+=(const SolverTimings& o) {
     update += o.update, measure += o.measure, assembly += o.assembly;
-    factorization += o.factorization, solve += o.solve;
+    preconditioner += o.preconditioner, solve += o.solve;
     return *this;
   }
 };
@@ -77,7 +84,8 @@ struct CapacityResult {
   int continuation_stages = 0;     ///< stages on ρ + ερ̄ (0: plain Newton on ρ)
   int symbolic_analyses = 0;       ///< sparsity-pattern analyses by the linear solver
   int factorizations = 0;          ///< Cholesky factorizations (the other steps: conjugate gradients)
-  int cg_iterations = 0;           ///< conjugate-gradient iterations preconditioned by the last factor
+  int multigrid_setups = 0;        ///< multigrid hierarchies built
+  int cg_iterations = 0;           ///< preconditioned conjugate-gradient iterations
   double max_relative_error = 0;   ///< max_i |V_i^ρ - V̄_i| / V̄_i at the end, V̄ rescaled to sum to |Ω|^ρ as measured at the start
   std::vector<double> error_history;     ///< max relative error before each step, and at the end
   std::vector<double> residual_history;  ///< ‖V̄ - V^ρ‖₂, same points
@@ -221,8 +229,13 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   };
 
   SpdSolver<Scalar>& solver = state.linear;
+  using LinearSolver = CapacityOptions::LinearSolver;
+  solver.set_preconditioner(options.linear_solver == LinearSolver::multigrid ||
+                                    (options.linear_solver == LinearSolver::automatic && n >= options.multigrid_threshold)
+                                ? Preconditioner::multigrid
+                                : Preconditioner::cholesky);
   const int analyses0 = solver.analyses(), factorizations0 = solver.factorizations(),
-            cg_iterations0 = solver.cg_iterations();
+            multigrid_setups0 = solver.multigrid_setups(), cg_iterations0 = solver.cg_iterations();
   std::vector<Index> root;
   auto max_error = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {
     Scalar e = 0;
@@ -301,16 +314,22 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       }
       result.timings.assembly += watch.lap();
       // Nearby systems: CG preconditioned by the last factor, or a new one.
-      // Inexact Newton: a linear residual of 1% of the capacity tolerance
-      // (relative, or of residual_tol against ‖V̄ - V^ρ‖; between 1e-10 and
-      // 1e-4) costs no Newton steps.
+      // Inexact Newton: a relative linear residual of 1% of the capacity
+      // tolerance (relative, or of residual_tol against ‖V̄ - V^ρ‖; between
+      // 1e-10 and 1e-4) costs no Newton steps; far from the solution, 1% of
+      // the current max relative error (at most 1e-4) keeps the convergence
+      // quadratic (Eisenstat & Walker, SISC 17, 1996) for fewer CG
+      // iterations. (10% and 1e-2 cost 10 Newton steps instead of 6 at 10^6.)
       Vector dw;
-      const int factorizations = solver.factorizations();
-      const Scalar forcing =
+      const double setup0 = solver.setup_seconds(), solve0 = solver.solve_seconds();
+      const Scalar final_forcing =
           std::clamp(Scalar(1e-2) * std::max(tol, residual_tol > 0 ? residual_tol / norm : Scalar(0)), Scalar(1e-10),
                      Scalar(1e-4));
+      const Scalar forcing = std::max(final_forcing, std::min(Scalar(1e-4), Scalar(1e-2) * err));
       const bool solved = solver.solve_near(h, rhs, dw, forcing);
-      (solver.factorizations() > factorizations ? result.timings.factorization : result.timings.solve) += watch.lap();
+      watch.lap();
+      result.timings.preconditioner += solver.setup_seconds() - setup0;
+      result.timings.solve += solver.solve_seconds() - solve0;
       if (!solved) return Outcome::stalled;
       // Kitagawa-Mérigot-Thibert damping.
       const std::vector<Scalar> w0 = w;
@@ -322,7 +341,12 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
         mm = measure_now();
         add_floor(mm, floor);
         const Scalar trial = residual_norm(mm.mass, tgt);
-        if (min_mass(mm.mass) >= eps0 && trial <= (1 - t / 2) * norm) {
+        // Near the solution ‖V̄ - V^ρ‖₂ reaches the round-off of the measures
+        // (at 10^6 cells, ~1e-17 per cell) while a few cells still miss the
+        // relative tolerance: a full step that halves the max relative error
+        // is accepted then too.
+        if (min_mass(mm.mass) >= eps0 &&
+            (trial <= (1 - t / 2) * norm || (t == 1 && max_error(mm.mass, tgt) <= err / 2))) {
           norm = trial;
           accepted = true;
           break;
@@ -347,6 +371,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     result.max_relative_error = double(max_error(m.mass, target));
     result.symbolic_analyses = solver.analyses() - analyses0;
     result.factorizations = solver.factorizations() - factorizations0;
+    result.multigrid_setups = solver.multigrid_setups() - multigrid_setups0;
     result.cg_iterations = solver.cg_iterations() - cg_iterations0;
     result.message = std::move(message);
     if (!ok) {

@@ -221,7 +221,7 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
         result.timings.assembly += watch.lap();
         for (Scalar shift = 0; shift <= diag; shift = shift == 0 ? Scalar(1e-8) * diag : shift * 10) {
           const bool factorized = solver.factorize(SparseMatrix<Scalar>(h + shift * id));
-          result.timings.factorization += watch.lap();
+          result.timings.preconditioner += watch.lap();
           if (!factorized) continue;
           const Vector step = solver.solve(-g);
           result.timings.solve += watch.lap();

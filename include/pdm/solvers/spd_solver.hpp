@@ -11,10 +11,16 @@
 // factorized, and a new factorization only when they do not converge quickly.
 // (Reusing just the ordering does not work: a minimum-degree or nested-
 // dissection ordering of one Delaunay graph gives 5-7x the fill on a slightly
-// perturbed one.)
+// perturbed one.) With Preconditioner::multigrid, the preconditioner is a
+// smoothed-aggregation multigrid V-cycle (multigrid.hpp) instead of a factor,
+// for the large Laplacians of the capacity solve: its set-up costs a few
+// matrix-vector products where a factorization costs O(n^1.5); a hierarchy
+// is rebuilt when CG stops converging quickly with the old one, and a
+// Cholesky factorization is the fallback when CG fails with a fresh one.
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <chrono>
 #include <memory>
 #include <type_traits>
 #include <vector>
@@ -23,13 +29,29 @@
 #include <Eigen/CholmodSupport>
 #endif
 
+#include "pdm/solvers/multigrid.hpp"
+
 namespace pdm {
+
+/// How solve_near preconditions its conjugate gradients.
+enum class Preconditioner {
+  cholesky,   ///< the sparse Cholesky factor of an earlier matrix
+  multigrid,  ///< a smoothed-aggregation V-cycle (symmetric M-matrices such as Δ^ρ)
+};
 
 template <class Scalar = double>
 class SpdSolver {
  public:
   using Matrix = Eigen::SparseMatrix<Scalar>;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+  explicit SpdSolver(Preconditioner p = Preconditioner::cholesky) : preconditioner_(p) {}
+  Preconditioner preconditioner() const { return preconditioner_; }
+  /// Changes the preconditioner of the next solve_near (drops the current one).
+  void set_preconditioner(Preconditioner p) {
+    if (p != preconditioner_) live_ = Live::none;
+    preconditioner_ = p;
+  }
 
   /// Name of the backend, for logs and benchmark notes.
   static const char* backend() {
@@ -57,26 +79,43 @@ class SpdSolver {
     ok_ = impl_.info() == Eigen::Success;
     if constexpr (requires { impl_.vectorD(); })  // LDLT: positive definite iff D > 0
       ok_ = ok_ && impl_.vectorD().size() > 0 && impl_.vectorD().minCoeff() > 0;
+    live_ = ok_ ? Live::cholesky : Live::none;
     return ok_;
   }
   Vector solve(const Vector& b) const { return impl_.solve(b); }
 
   /// Solves a x = b (a symmetric, both triangles stored) to the relative
-  /// residual `tolerance`: by preconditioned
-  /// conjugate gradients with the current factor when there is one of the
-  /// same size and they converge within `max_iterations`, else by factorizing
-  /// a. False if a is not positive definite.
+  /// residual `tolerance`: by conjugate gradients preconditioned by the
+  /// current preconditioner when there is one of the same size and they
+  /// converge within `max_iterations` (for an old multigrid hierarchy: or
+  /// twice its first system's iterations); else with a new preconditioner (a
+  /// factorization solves directly; a fresh multigrid hierarchy runs CG up to
+  /// 10 max_iterations, then falls back to a factorization). False if a is
+  /// not positive definite.
   bool solve_near(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations = 25) {
-    if (ok_ && rows_ == a.rows() && preconditioned_cg(a, b, x, tolerance, max_iterations)) return true;
-    if (!factorize(a)) return false;
+    Clock clock(solve_seconds_);
+    if (preconditioner_ == Preconditioner::multigrid && multigrid_solve(a, b, x, tolerance, max_iterations)) return true;
+    if (live_ == Live::cholesky && rows_ == a.rows() && preconditioned_cg(a, b, x, tolerance, max_iterations)) return true;
+    {
+      Clock setup(setup_seconds_, solve_seconds_);
+      if (!factorize(a)) return false;
+    }
     ++factorizations_;
     x = solve(b);
     return true;
   }
   /// Factorizations done by solve_near (the other solves were iterative).
   int factorizations() const { return factorizations_; }
+  /// Multigrid hierarchies built by solve_near.
+  int multigrid_setups() const { return multigrid_setups_; }
   /// Conjugate-gradient iterations done by solve_near, in all.
   int cg_iterations() const { return cg_iterations_; }
+  /// Seconds solve_near spent building preconditioners (factorizations and
+  /// multigrid set-ups) and, apart from that, solving.
+  double setup_seconds() const { return setup_seconds_; }
+  double solve_seconds() const { return solve_seconds_; }
+  /// The current multigrid hierarchy (empty unless Preconditioner::multigrid).
+  const AggregationMultigrid<Scalar>& multigrid() const { return multigrid_; }
   bool ok() const { return ok_; }
   /// Whether the current factor is supernodal (CHOLMOD decides per pattern).
   bool supernodal() const {
@@ -92,24 +131,83 @@ class SpdSolver {
   bool preconditioned_cg(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations) {
     const Scalar target = tolerance * b.norm();
     x.setZero(b.size());
-    Vector r = b, z = solve(r), p = z, ap(b.size());
+    Vector r = b, z(b.size()), p, ap(b.size());
+    precondition(r, z);
+    p = z;
     Scalar rz = r.dot(z);
     for (int k = 0; k < max_iterations; ++k) {
       if (r.norm() <= target) return true;
       ++cg_iterations_;
-      ap.noalias() = a * p;  // a holds both triangles
+      detail::symmetric_times(a, p, ap);  // a holds both triangles
       const Scalar pap = p.dot(ap);
       if (!(pap > 0)) return false;
       const Scalar alpha = rz / pap;
       x += alpha * p;
       r -= alpha * ap;
-      z = solve(r);
+      precondition(r, z);
       const Scalar rz_next = r.dot(z);
       p = z + (rz_next / rz) * p;
       rz = rz_next;
     }
     return r.norm() <= target;
   }
+  /// solve_near with multigrid, on the system renumbered in breadth-first
+  /// order (computed for the first system of each size and kept: the
+  /// Laplacians of nearby diagrams have nearly the same graph). False when
+  /// multigrid fails (the caller factorizes).
+  bool multigrid_solve(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations) {
+    const Index n = a.rows();
+    if (Index(order_.size()) != n) {
+      order_ = detail::breadth_first_order(a);
+      rank_.resize(order_.size());
+      for (std::size_t k = 0; k < order_.size(); ++k) rank_[std::size_t(order_[k])] = Index(k);
+      if (live_ == Live::multigrid) live_ = Live::none;
+    }
+    detail::permute_symmetric(a, order_, rank_, permuted_);
+    permuted_b_.resize(n);
+    for (Index k = 0; k < n; ++k) permuted_b_[k] = b[order_[k]];
+    auto done = [&] {
+      x.resize(n);
+      for (Index k = 0; k < n; ++k) x[order_[k]] = permuted_x_[k];
+      return true;
+    };
+    // An old hierarchy may take up to twice the iterations its first system took.
+    if (live_ == Live::multigrid && multigrid_.size() == n &&
+        preconditioned_cg(permuted_, permuted_b_, permuted_x_, tolerance, std::max(max_iterations, 2 * fresh_iterations_)))
+      return done();
+    try {
+      Clock setup(setup_seconds_, solve_seconds_);
+      multigrid_.setup(permuted_);
+      live_ = Live::multigrid;
+      ++multigrid_setups_;
+    } catch (const std::invalid_argument&) {
+      live_ = Live::none;  // not a matrix for multigrid
+      return false;
+    }
+    const int before = cg_iterations_;
+    if (!preconditioned_cg(permuted_, permuted_b_, permuted_x_, tolerance, 10 * max_iterations)) return false;
+    fresh_iterations_ = cg_iterations_ - before;
+    return done();
+  }
+  void precondition(const Vector& r, Vector& z) {
+    if (live_ == Live::multigrid)
+      multigrid_.apply(r, z);
+    else
+      z = solve(r);
+  }
+  /// Adds the seconds of its lifetime to `to` (and subtracts them from `from`).
+  struct Clock {
+    double& to;
+    double* from = nullptr;
+    std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+    explicit Clock(double& t) : to(t) {}
+    Clock(double& t, double& f) : to(t), from(&f) {}
+    ~Clock() {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      to += s;
+      if (from) *from -= s;
+    }
+  };
 #ifdef PDM_HAVE_CHOLMOD
   // LL^T, simplicial or supernodal as CHOLMOD's analysis decides from
   // flops / nnz(L) >= supernodal_switch. CHOLMOD's default switch, 40, takes
@@ -129,11 +227,20 @@ class SpdSolver {
 #else
   using Impl = Eigen::SimplicialLDLT<Matrix, Eigen::Lower>;
 #endif
+  enum class Live { none, cholesky, multigrid };  // what preconditions CG now
+  Preconditioner preconditioner_;
+  Live live_ = Live::none;
   Impl impl_;
+  AggregationMultigrid<Scalar> multigrid_;
   bool has_pattern_ = false, ok_ = false;
   Eigen::Index rows_ = 0;
   std::vector<typename Matrix::StorageIndex> outer_, inner_;
-  int analyses_ = 0, factorizations_ = 0, cg_iterations_ = 0;
+  int analyses_ = 0, factorizations_ = 0, multigrid_setups_ = 0, cg_iterations_ = 0;
+  int fresh_iterations_ = 0;  // CG iterations of the current hierarchy's first system
+  std::vector<Index> order_, rank_;  // breadth-first renumbering for multigrid: new -> old, old -> new
+  Matrix permuted_;
+  Vector permuted_b_, permuted_x_;
+  double setup_seconds_ = 0, solve_seconds_ = 0;
 };
 
 }  // namespace pdm
