@@ -74,9 +74,14 @@ void run(benchmark::State& state, bool ratio_targets, const Rho& rho,
     r = pdm::solve_capacities(pd, std::span<const double>(targets), rho, opt);
     state.PauseTiming();
     const pdm::PointList<D> q(pd.sites().begin(), pd.sites().end());
+    const std::vector<double> w(pd.weights().begin(), pd.weights().end());
     const auto t0 = std::chrono::steady_clock::now();
-    pd.set_sites(q);  // new sites: a rebuild (new weights alone would be a repair)
-    pd.update();      // one diagram build, at the solution
+    {
+      // One diagram built from scratch at the solution (an update() after
+      // set_weights or set_sites would repair the last one).
+      const pdm::PowerDiagram<D> rebuilt(pdm::Box<D>(), q, w);
+      benchmark::DoNotOptimize(rebuilt.volume(0));
+    }
     build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.ResumeTiming();
   }
