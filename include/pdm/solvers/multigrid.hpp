@@ -34,7 +34,8 @@
 //
 // Matrix-vector products and smoothing sweeps run in parallel over rows with
 // TBB; every entry is computed by one task in a fixed order, so results do
-// not depend on the number of threads. The cycle allocates nothing.
+// not depend on the number of threads. The cycle allocates nothing but the
+// coarsest level's solution (a few hundred entries).
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -212,35 +213,6 @@ class AggregationMultigrid {
     }
   }
 
- private:
-  void build(const Matrix& a) {  // setup's body
-    if (a.rows() != a.cols()) throw std::invalid_argument("AggregationMultigrid: the matrix is not square");
-    levels_.reserve(std::size_t(std::max(1, options_.max_levels)));  // Eigen 3.4's sparse matrices do not move
-    Matrix current = a;
-    current.makeCompressed();
-    for (;;) {
-      Level& level = levels_.emplace_back();
-      level.a.swap(current);
-      const Index n = level.a.rows();
-      level.inv_diag.resize(n);
-      for (Index i = 0; i < n; ++i) {
-        const Scalar d = level.a.coeff(i, i);
-        if (!(d > 0)) throw std::invalid_argument("AggregationMultigrid: non-positive diagonal entry");
-        level.inv_diag[i] = 1 / d;
-      }
-      level.lambda = spectral_radius_bound(level);
-      level.jacobi_weight = Scalar(4) / (3 * level.lambda);
-      level.x.setZero(n), level.b.setZero(n), level.r.setZero(n);
-      if (n <= options_.coarsest_size || int(levels_.size()) >= options_.max_levels) break;
-      if (!coarsen(level)) break;
-      current = detail::galerkin_product(level.a, level.p, level.pt);
-    }
-    coarsest_.compute(levels_.back().a);
-    if (coarsest_.info() != Eigen::Success)
-      throw std::invalid_argument("AggregationMultigrid: the coarsest matrix cannot be factorized");
-  }
-
- public:
   /// x = M^-1 b, one V-cycle from x = 0 (M symmetric positive definite).
   void apply(const Vector& b, Vector& x) {
     if (levels_.empty() || b.size() != levels_[0].a.rows())
@@ -271,6 +243,33 @@ class AggregationMultigrid {
     Vector inv_diag, x, b, r;
     Scalar lambda = 0, jacobi_weight = 0;  // λ >= ρ(D^-1 A), about; Jacobi's weight 4 / (3 λ)
   };
+
+  void build(const Matrix& a) {  // setup's body
+    if (a.rows() != a.cols()) throw std::invalid_argument("AggregationMultigrid: the matrix is not square");
+    levels_.reserve(std::size_t(std::max(1, options_.max_levels)));  // Eigen 3.4's sparse matrices do not move
+    Matrix current = a;
+    current.makeCompressed();
+    for (;;) {
+      Level& level = levels_.emplace_back();
+      level.a.swap(current);
+      const Index n = level.a.rows();
+      level.inv_diag.resize(n);
+      for (Index i = 0; i < n; ++i) {
+        const Scalar d = level.a.coeff(i, i);
+        if (!(d > 0)) throw std::invalid_argument("AggregationMultigrid: non-positive diagonal entry");
+        level.inv_diag[i] = 1 / d;
+      }
+      level.lambda = spectral_radius_bound(level);
+      level.jacobi_weight = Scalar(4) / (3 * level.lambda);
+      level.x.setZero(n), level.b.setZero(n), level.r.setZero(n);
+      if (n <= options_.coarsest_size || int(levels_.size()) >= options_.max_levels) break;
+      if (!coarsen(level)) break;
+      current = detail::galerkin_product(level.a, level.p, level.pt);
+    }
+    coarsest_.compute(levels_.back().a);
+    if (coarsest_.info() != Eigen::Success)
+      throw std::invalid_argument("AggregationMultigrid: the coarsest matrix cannot be factorized");
+  }
 
   template <class F>
   static void rows(Index n, F&& f) {
