@@ -123,17 +123,21 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p, const Matrix& pt) {
   });
 }
 
+/// Column j of m (row j of m^T) times v, in storage order.
+template <class Matrix, class Vector>
+typename Matrix::Scalar column_dot(const Matrix& m, Index j, const Vector& v) {
+  typename Matrix::Scalar s = 0;
+  for (typename Matrix::InnerIterator it(m, j); it; ++it) s += it.value() * v[it.index()];
+  return s;
+}
+
 /// y = a v for a symmetric a (compressed, both triangles): y_i = (column i) · v,
 /// rows in parallel, each summed in storage order (thread-count independent).
 template <class Matrix, class Vector>
 void symmetric_times(const Matrix& a, const Vector& v, Vector& y) {
   y.resize(a.rows());
   tbb::parallel_for(tbb::blocked_range<Index>(0, a.rows(), 4096), [&](const tbb::blocked_range<Index>& r) {
-    for (Index i = r.begin(); i < r.end(); ++i) {
-      typename Matrix::Scalar s = 0;
-      for (typename Matrix::InnerIterator it(a, i); it; ++it) s += it.value() * v[it.index()];
-      y[i] = s;
-    }
+    for (Index i = r.begin(); i < r.end(); ++i) y[i] = column_dot(a, i, v);
   });
 }
 
@@ -277,12 +281,7 @@ class AggregationMultigrid {
       for (Index i = r.begin(); i < r.end(); ++i) f(i);
     });
   }
-  /// Column j of m (row j of m^T) times v.
-  static Scalar column_dot(const Matrix& m, Index j, const Vector& v) {
-    Scalar s = 0;
-    for (typename Matrix::InnerIterator it(m, j); it; ++it) s += it.value() * v[it.index()];
-    return s;
-  }
+  static Scalar column_dot(const Matrix& m, Index j, const Vector& v) { return detail::column_dot(m, j, v); }
 
   /// An upper estimate of ρ(D^-1 A): the Gershgorin bound max_i Σ_j |a_ij| / a_ii,
   /// or 1.1 times 15 power iterations when that is smaller (on coarse

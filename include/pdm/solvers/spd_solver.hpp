@@ -93,11 +93,11 @@ class SpdSolver {
   /// 10 max_iterations, then falls back to a factorization). False if a is
   /// not positive definite.
   bool solve_near(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations = 25) {
-    Clock clock(solve_seconds_);
+    Clock clock{total_seconds_};
     if (preconditioner_ == Preconditioner::multigrid && multigrid_solve(a, b, x, tolerance, max_iterations)) return true;
     if (live_ == Live::cholesky && rows_ == a.rows() && preconditioned_cg(a, b, x, tolerance, max_iterations)) return true;
     {
-      Clock setup(setup_seconds_, solve_seconds_);
+      Clock setup{setup_seconds_};
       if (!factorize(a)) return false;
     }
     ++factorizations_;
@@ -113,7 +113,7 @@ class SpdSolver {
   /// Seconds solve_near spent building preconditioners (factorizations and
   /// multigrid set-ups) and, apart from that, solving.
   double setup_seconds() const { return setup_seconds_; }
-  double solve_seconds() const { return solve_seconds_; }
+  double solve_seconds() const { return total_seconds_ - setup_seconds_; }
   /// The current multigrid hierarchy (empty unless Preconditioner::multigrid).
   const AggregationMultigrid<Scalar>& multigrid() const { return multigrid_; }
   bool ok() const { return ok_; }
@@ -161,7 +161,6 @@ class SpdSolver {
       order_ = detail::breadth_first_order(a);
       rank_.resize(order_.size());
       for (std::size_t k = 0; k < order_.size(); ++k) rank_[std::size_t(order_[k])] = Index(k);
-      if (live_ == Live::multigrid) live_ = Live::none;
     }
     detail::permute_symmetric(a, order_, rank_, permuted_);
     permuted_b_.resize(n);
@@ -176,7 +175,7 @@ class SpdSolver {
         preconditioned_cg(permuted_, permuted_b_, permuted_x_, tolerance, std::max(max_iterations, 2 * fresh_iterations_)))
       return done();
     try {
-      Clock setup(setup_seconds_, solve_seconds_);
+      Clock setup{setup_seconds_};
       multigrid_.setup(permuted_);
       live_ = Live::multigrid;
       ++multigrid_setups_;
@@ -195,18 +194,11 @@ class SpdSolver {
     else
       z = solve(r);
   }
-  /// Adds the seconds of its lifetime to `to` (and subtracts them from `from`).
+  /// Adds the seconds of its lifetime to `to`.
   struct Clock {
     double& to;
-    double* from = nullptr;
     std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-    explicit Clock(double& t) : to(t) {}
-    Clock(double& t, double& f) : to(t), from(&f) {}
-    ~Clock() {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      to += s;
-      if (from) *from -= s;
-    }
+    ~Clock() { to += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
   };
 #ifdef PDM_HAVE_CHOLMOD
   // LL^T, simplicial or supernodal as CHOLMOD's analysis decides from
@@ -240,7 +232,7 @@ class SpdSolver {
   std::vector<Index> order_, rank_;  // breadth-first renumbering for multigrid: new -> old, old -> new
   Matrix permuted_;
   Vector permuted_b_, permuted_x_;
-  double setup_seconds_ = 0, solve_seconds_ = 0;
+  double setup_seconds_ = 0, total_seconds_ = 0;  // in solve_near: building preconditioners, in all
 };
 
 }  // namespace pdm
