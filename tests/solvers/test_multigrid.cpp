@@ -31,20 +31,21 @@ pdm::PointList<D> random_sites(int n, std::uint64_t seed) {
   return q;
 }
 
-/// ½Δ of a power diagram with random weights (up to 0.3 h²), the diagonal of
-/// cell `pinned` doubled and that of hidden cells set to 1: the capacity
+/// ½Δ of a power diagram with random weights (up to 0.3 h², times
+/// weight_factor), the diagonal of
+/// cell 0 doubled and that of hidden cells set to 1: the capacity
 /// solve's Newton matrix (2.22).
 template <int D>
-Matrix newton_matrix(int n, std::uint64_t seed, pdm::Index pinned = 0) {
+Matrix newton_matrix(int n, std::uint64_t seed, double weight_factor = 1) {
   const auto q = random_sites<D>(n, seed);
   std::mt19937_64 rng(seed + 1);
   std::uniform_real_distribution<double> u(0, 0.3 * std::pow(1.0 / n, 2.0 / D));
   std::vector<double> w(q.size());
-  for (auto& x : w) x = u(rng);
+  for (auto& x : w) x = weight_factor * u(rng);
   pdm::PowerDiagram<D> pd(pdm::Box<D>(), q, w);
   Matrix h = pdm::laplacian(pd);
   h *= 0.5;
-  h.coeffRef(pinned, pinned) *= 2;
+  h.coeffRef(0, 0) *= 2;
   int hidden = 0;
   for (pdm::Index i = 0; i < h.rows(); ++i)
     if (h.coeff(i, i) == 0) h.coeffRef(i, i) = 1, ++hidden;
@@ -189,8 +190,9 @@ TEST(Multigrid, ReusesTheHierarchyForNearbySystems) {
   const Matrix h0 = newton_matrix<2>(8000, 71);
   const Vector b = zero_mean_rhs(h0.rows(), 72);
   ASSERT_TRUE(solver.solve_near(h0, b, x, 1e-10));
-  // The same sites with slightly different weights: a nearby Laplacian.
-  const Matrix h1 = newton_matrix<2>(8000, 71) * (1 + 1e-3);
+  // The same sites with 1% larger weights (a few more hidden cells): a nearby Laplacian.
+  const Matrix h1 = newton_matrix<2>(8000, 71, 1.01);
+  ASSERT_GT((Matrix(h1 - h0)).norm(), 1e-3 * h0.norm()) << "a different matrix";
   ASSERT_TRUE(solver.solve_near(h1, b, x, 1e-10));
   EXPECT_EQ(solver.multigrid_setups(), 1) << "the old hierarchy still preconditions well";
   EXPECT_LE(relative_residual(h1, x, b), 1e-10);
