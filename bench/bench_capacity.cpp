@@ -148,8 +148,9 @@ BENCHMARK(BM_NewtonSystem<3>)
 
 void BM_Capacity2D_Equal(benchmark::State& s) { run<2>(s, false, pdm::Uniform{}); }
 void BM_Capacity2D_Ratio10(benchmark::State& s) { run<2>(s, true, pdm::Uniform{}); }
+// The default picks multigrid from 10^4 cells (CapacityOptions::multigrid_threshold);
+// this one keeps Cholesky factors, for comparison.
 void BM_Capacity2D_Equal_Cholesky(benchmark::State& s) { run<2>(s, false, pdm::Uniform{}, LinearSolver::cholesky); }
-void BM_Capacity2D_Equal_Multigrid(benchmark::State& s) { run<2>(s, false, pdm::Uniform{}, LinearSolver::multigrid); }
 void BM_Capacity2D_Image_Equal(benchmark::State& s) { run<2>(s, false, test_image(1024)); }
 void BM_Capacity2D_Image_Ratio10(benchmark::State& s) { run<2>(s, true, test_image(1024)); }
 void BM_Capacity3D_Equal(benchmark::State& s) { run<3>(s, false, pdm::Uniform{}); }
@@ -160,8 +161,6 @@ void BM_Capacity3D_Ratio10(benchmark::State& s) { run<3>(s, true, pdm::Uniform{}
 BENCHMARK(BM_Capacity2D_Equal)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Capacity2D_Equal)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Capacity2D_Equal_Cholesky)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Capacity2D_Equal_Multigrid)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Capacity2D_Equal_Multigrid)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Capacity2D_Ratio10)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Capacity2D_Ratio10)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Capacity2D_Image_Equal)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
