@@ -30,64 +30,83 @@ void expect_same_diagram(const PD& a, const PD& b, const V<2>& period) {
     if (!b.is_hidden(i)) mismatches += !((a.centroid(i) - b.centroid(i)).norm() <= tol * h);
   }
   EXPECT_EQ(mismatches, 0) << "per-site measures differ from a fresh build";
+  // Facets of positive measure must match; degenerate input (cocircular
+  // sites) leaves zero-measure facets that depend on the triangulation.
   const auto fa = facets_by_site<2>(a, period), fb = facets_by_site<2>(b, period);
   int facet_mismatches = 0;
-  for (Index i = 0; i < a.size(); ++i) {
-    if (fa[i].size() != fb[i].size()) {
-      ++facet_mismatches;
-      continue;
-    }
-    for (const auto& [key, f] : fb[i]) {
-      const auto it = fa[i].find(key);
-      if (it == fa[i].end() || !(std::abs(it->second.area - f.area) <= tol * h) ||
-          (f.area > tol * h && !((it->second.centroid - f.centroid).norm() <= 1e-10 * h)))
-        ++facet_mismatches;
-    }
-  }
+  auto compare = [&](const auto& x, const auto& y, bool centroids) {
+    for (Index i = 0; i < a.size(); ++i)
+      for (const auto& [key, f] : x[i]) {
+        if (!(f.area > tol * h)) continue;
+        const auto it = y[i].find(key);
+        facet_mismatches += it == y[i].end() || !(std::abs(it->second.area - f.area) <= tol * h) ||
+                            (centroids && !((it->second.centroid - f.centroid).norm() <= 1e-10 * h));
+      }
+  };
+  compare(fb, fa, true);
+  compare(fa, fb, false);
   EXPECT_EQ(facet_mismatches, 0) << "facets differ from a fresh build";
 }
 
 /// From zero weights, perturbations of growing size (in units of h²): small
-/// ones are repaired by flips, large ones hide sites or move cells across the
-/// domain's boundary and need the rebuild. Both paths must be taken.
+/// ones are repaired by 2-2 flips, large ones hide sites (3-1 flips), and the
+/// return to zero weights brings them back (1-3 insertions); the largest ones
+/// move cells across the domain's boundary, which needs new ghosts. With
+/// collinear sites (a grid), a hidden site lies on the edge between its
+/// neighbours and cannot be put back by a 1-3 insertion: those updates rebuild.
 template <class Dom>
-void check_repair(const Dom& domain, const pdm::PointList<2>& q, const V<2>& period, std::uint64_t seed) {
+void check_repair(const Dom& domain, const pdm::PointList<2>& q, const V<2>& period, std::uint64_t seed,
+                  bool collinear_sites = false) {
   const Index n = Index(q.size());
   const double h2 = domain.volume() / double(n);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0, 1);
   pdm::PowerDiagram<2> pd(domain, q);
-  int updates = 0, rebuilds_with_hidden = 0;
+  int updates = 0, repairs_hiding = 0, repairs_showing = 0;
+  Index hidden_before = 0;
+  auto update = [&](const std::vector<double>& w, const std::string& what) {
+    const std::size_t repaired = pd.repaired_updates();
+    pd.set_weights(w);
+    pd.update();
+    ++updates;
+    const pdm::PowerDiagram<2> fresh(domain, q, w);
+    SCOPED_TRACE(what);
+    expect_same_diagram(pd, fresh, period);
+    Index hidden = 0;
+    for (Index i = 0; i < n; ++i) hidden += fresh.is_hidden(i);
+    if (pd.repaired_updates() > repaired) {
+      repairs_hiding += hidden > 0;
+      repairs_showing += hidden < hidden_before;
+    }
+    hidden_before = hidden;
+  };
   for (double size : {1e-4, 1e-3, 1e-2, 0.1, 0.3, 1.0, 3.0}) {
     for (int step = 0; step < 3; ++step) {  // a walk: each step repairs the last step's diagram
       std::vector<double> w(pd.weights().begin(), pd.weights().end());
       for (auto& x : w) x += size * h2 * gauss(rng);
-      const std::size_t repaired = pd.repaired_updates();
-      pd.set_weights(w);
-      pd.update();
-      ++updates;
-      const pdm::PowerDiagram<2> fresh(domain, q, w);
-      SCOPED_TRACE("perturbation " + std::to_string(size) + " h^2, step " + std::to_string(step));
-      expect_same_diagram(pd, fresh, period);
-      Index hidden = 0;
-      for (Index i = 0; i < n; ++i) hidden += fresh.is_hidden(i);
-      // flips never hide a site: a diagram with hidden sites was rebuilt
-      if (hidden > 0) {
-        EXPECT_EQ(pd.repaired_updates(), repaired);
-        ++rebuilds_with_hidden;
-      }
+      update(w, "perturbation " + std::to_string(size) + " h^2, step " + std::to_string(step));
     }
-    pd.set_weights(std::vector<double>(n, 0.0));  // back to Voronoi (a rebuild if sites were hidden)
-    pd.update();
+    update(std::vector<double>(n, 0.0), "back to Voronoi after " + std::to_string(size) + " h^2");
   }
   EXPECT_GE(pd.repaired_updates(), 6u) << "the small perturbations are repaired";
-  EXPECT_GT(rebuilds_with_hidden, 0) << "the large perturbations hide sites";
-  EXPECT_LT(int(pd.repaired_updates()), updates + 7);
+  if (collinear_sites) {
+    EXPECT_LT(int(pd.repaired_updates()), updates) << "some updates rebuild";
+  } else {
+    EXPECT_GT(repairs_hiding, 0) << "repairs that hide sites";
+    EXPECT_GT(repairs_showing, 0) << "repairs that bring hidden sites back";
+  }
 }
 
+/// Uniform sites, at least h/100 from ∂Ω (h the mean spacing). A site at
+/// distance d << h from ∂Ω and its mirror make thin triangles whose weighted
+/// circumcenters (the cell's vertices on ∂Ω) carry round-off amplified by h/d;
+/// the cocircular quadruples of two sites and their mirrors then give a
+/// repair and a fresh build different (equally valid) triangles, and the
+/// boundary measures differ by more than 1e-12 h (3e-14 at d = 2e-3 h).
 pdm::PointList<2> random_sites_in(const pdm::AnyDomain<2>& domain, int n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
+  const double gap = 0.01 * std::sqrt(std::visit([](const auto& d) { return double(d.volume()); }, domain) / n);
   pdm::PointList<2> q;
   while (int(q.size()) < n) {
     const V<2> x(u(rng), u(rng));
@@ -97,7 +116,7 @@ pdm::PointList<2> random_sites_in(const pdm::AnyDomain<2>& domain, int n, std::u
             return d.contains(x);
           } else {
             for (const auto& hs : d.halfspaces())
-              if (!(hs.signed_distance(x) < -1e-9)) return false;
+              if (!(hs.signed_distance(x) < -gap)) return false;
             return d.contains(x);
           }
         },
@@ -130,7 +149,7 @@ TEST(PowerRepair, CocircularGridMatchesAFreshBuildOnBothPaths) {
   pdm::PointList<2> q;
   for (int a = 0; a < 36; ++a)
     for (int b = 0; b < 36; ++b) q.push_back(V<2>((a + 0.5) / 36, (b + 0.5) / 36));
-  check_repair(pdm::Box<2>(), q, V<2>::Zero(), 78);
+  check_repair(pdm::Box<2>(), q, V<2>::Zero(), 78, /*collinear_sites=*/true);
 }
 
 namespace {

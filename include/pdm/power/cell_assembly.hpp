@@ -134,6 +134,10 @@ class CellAssembler {
         }
       }
     }
+    // The moments were summed about q_i: the pieces' signed volumes cancel
+    // when the cell is small or far from its site, and relative coordinates
+    // keep |q_i| out of that cancellation.
+    acc.moment += acc.volume * qi;
   }
 
  private:
@@ -143,7 +147,7 @@ class CellAssembler {
     const Scalar vol = (y1[0] * y2[1] - y1[1] * y2[0]) / Scalar(2);
     const V sum = y1 + y2;
     acc.volume += vol;
-    acc.moment += vol * (qi + sum / Scalar(3));
+    acc.moment += vol * sum / Scalar(3);  // about q_i (assemble adds |V_i| q_i)
     // ∫_S |y|^2 = |S| (Σ|y_k|^2 + |Σ y_k|^2) / ((K+1)(K+2)), y_0 = 0
     acc.second_moment += vol * (y1.squaredNorm() + y2.squaredNorm() + sum.squaredNorm()) / Scalar(12);
   }
@@ -155,7 +159,7 @@ class CellAssembler {
     const Scalar vol = y1.dot(y2.cross(y3)) / Scalar(6);
     const V sum = y1 + y2 + y3;
     acc.volume += vol;
-    acc.moment += vol * (qi + sum / Scalar(4));
+    acc.moment += vol * sum / Scalar(4);  // about q_i (assemble adds |V_i| q_i)
     acc.second_moment += vol * (y1.squaredNorm() + y2.squaredNorm() + y3.squaredNorm() + sum.squaredNorm()) / Scalar(20);
     const Scalar area = e.dot((ca - p).cross(cb - p)) / Scalar(2);
     fa.area += area;

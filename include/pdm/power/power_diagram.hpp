@@ -15,9 +15,10 @@
 //     independent task per site (TBB), in an order that the input fixes, so
 //     results are bitwise independent of the number of threads.
 // In 2D, update() after new weights or sites (same number of sites) repairs
-// the last triangulation by edge flips instead of rebuilding it
-// (repair_triangulation): moved sites move their ghosts, and four far frame
-// points keep the triangulation's convex hull fixed.
+// the last triangulation by flips instead of rebuilding it
+// (repair_triangulation): sites are hidden and shown again as their weights
+// say, moved sites move their ghosts, and four far frame points keep the
+// triangulation's convex hull fixed.
 // Internally the sites are numbered in Morton (Z-curve) order, so that the
 // cells around nearby sites are nearby in memory; every public index is the
 // caller's.
@@ -295,25 +296,29 @@ class PowerDiagram {
   }
 
   /// 2D: the last triangulation, with the points (when the sites moved) and
-  /// weights updated, flipped to regularity. False (then the caller rebuilds)
-  /// when the number of sites changed, when a point was hidden (it might have
-  /// to appear), when a moved point left its cells (is_embedded), when flips
-  /// alone cannot do it, or when the ghosts no longer clip every cell to the
-  /// domain.
+  /// weights updated, flipped to regularity (detail::flip_to_regular hides
+  /// and reinserts points as the weights say). A cell that grew past a
+  /// bounding hyperplane gets the mirrors it lacks, inserted the same way.
+  /// False (then the caller rebuilds) when the number of sites changed, when a
+  /// moved point left its cells (is_embedded), when flips cannot do it, or
+  /// when the ghosts still do not clip every cell to the domain.
   bool repair_triangulation() {
     if constexpr (D != 2) {
       return false;
     } else {
       if (cells_.dimension != 2 || cells_.adjacent.empty() || Index(order_.size()) != size()) return false;
-      for (char present : cells_.present)
-        if (!present) return false;
       if (sites_changed_ && !std::visit([&](const auto& d) { return move_points(d); }, domain_)) return false;
       for (Index k = 0; k < size(); ++k) point_weights_[k] = weights_[order_[k]];
       for (std::size_t g = std::size_t(size()); g < points_.size(); ++g) point_weights_[g] = point_weights_[source_[g]];
       centers_current_ = false;
       if (!detail::flip_to_regular(cells_, points_, point_weights_)) return false;
+      for (int round = 0; !std::visit([&](const auto& d) { return ghosts_still_clip(d); }, domain_); ++round) {
+        if (round == 3 || !std::visit([&](const auto& d) { return add_missing_mirrors(d); }, domain_)) return false;
+        centers_current_ = false;
+        if (!detail::flip_to_regular(cells_, points_, point_weights_, /*regular=*/true)) return false;
+      }
       build_incidence();
-      return std::visit([&](const auto& d) { return ghosts_still_clip(d); }, domain_);
+      return true;
     }
   }
   /// The sites at their new positions, in the internal order of the last
@@ -354,6 +359,41 @@ class PowerDiagram {
     });
     return inside.load();
   }
+  /// Convex domains, after ghosts_still_clip failed: a mirror across each
+  /// hyperplane that a real site's cell reaches (within add_ghosts' slack)
+  /// when the site has none there, appended as a point that is not a vertex
+  /// yet. False when none is missing.
+  template <class Dom>
+    requires(!Dom::is_periodic)
+  bool add_missing_mirrors(const Dom& d) {
+    const Index n = size();
+    const auto planes = d.halfspaces();
+    const std::size_t m = planes.size();
+    const Scalar reach = mirror_reach(d);
+    std::vector<char> mirrored(std::size_t(n) * m, 0);
+    for (std::size_t g = std::size_t(n); g < points_.size(); ++g)
+      if (const int p = ghost_plane_[g - std::size_t(n)]; p >= 0) mirrored[std::size_t(source_[g]) * m + std::size_t(p)] = 1;
+    const std::size_t before = points_.size();
+    for (std::size_t c = 0; c < cells_.cells.size(); ++c) {  // centers_ is current: ghosts_still_clip computed it
+      if (!detail::has_vertex_below(cells_.cells[c], n)) continue;
+      for (std::size_t p = 0; p < m; ++p) {
+        if (planes[p].signed_distance(centers_[c]) <= -reach) continue;
+        for (Index v : cells_.cells[c])
+          if (v < n && !mirrored[std::size_t(v) * m + p]) {
+            mirrored[std::size_t(v) * m + p] = 1;
+            add_ghost(planes[p].reflect(points_[v]), v, -1, int(p), Point::Zero());
+          }
+      }
+    }
+    cells_.present.resize(points_.size(), 0);
+    cells_.on_hull.resize(points_.size(), 0);
+    return points_.size() > before;
+  }
+  template <class Dom>
+    requires(Dom::is_periodic)
+  bool add_missing_mirrors(const Dom&) {
+    return false;  // the periodic copies' margin is fixed per build
+  }
   template <class Dom>
     requires(Dom::is_periodic)
   bool ghosts_still_clip(const Dom& d) {
@@ -361,6 +401,13 @@ class PowerDiagram {
     return periodic_copies_cover(d.lower(), d.upper(), periodic_margin_, w_max);
   }
 
+  /// How close to a bounding hyperplane a cell must come to get mirrors there:
+  /// a tenth of the mean spacing (see add_ghosts), plus round-off.
+  template <class Dom>
+  Scalar mirror_reach(const Dom& d) const {
+    const Scalar h = std::pow(Scalar(d.volume()) / Scalar(size()), Scalar(1) / D);
+    return Scalar(1e-12) * (d.upper() - d.lower()).norm() + Scalar(0.1) * h;
+  }
   /// Convex domains: mirrors across the hyperplanes each cell crosses.
   template <class Dom>
     requires(!Dom::is_periodic)
@@ -372,8 +419,7 @@ class PowerDiagram {
     // real vertices. The slack of a tenth of the mean spacing h costs a few
     // more mirrors and lets repair_triangulation keep them while the weights
     // move the cells a little.
-    const Scalar h = std::pow(Scalar(d.volume()) / Scalar(n), Scalar(1) / D);
-    const Scalar reach = Scalar(1e-12) * (d.upper() - d.lower()).norm() + Scalar(0.1) * h;
+    const Scalar reach = mirror_reach(d);
     const std::size_t words = (planes.size() + 63) / 64;
     crossed_.assign(std::size_t(n) * words, 0);
     if (cells_.dimension == D)

@@ -191,21 +191,31 @@ bool is_embedded(const TriangulationCells<2>& tc, const Points& points) {
 }
 
 /// 2D: turns `tc` (every finite cell extracted, with adjacency) into the
-/// regular triangulation of the same points under new weights by Lawson's
-/// edge flips, the flip algorithm on the lifted points (x, |x|^2 - w): an edge
-/// whose opposite vertex lies strictly inside the power circle of the cell
-/// across it is flipped, until every edge is locally regular; a locally convex
-/// lifted surface over the convex hull is the lower hull, so the result is
-/// regular, with the same vertices. A non-regular edge whose quadrilateral is
-/// not strictly convex cannot be flipped; it waits until a flip next to it
-/// changes its quadrilateral. Returns false, leaving `tc` to be rebuilt, when
-/// flips alone cannot reach regularity: such an edge is left at the end (a
-/// vertex must be hidden, or the flips are stuck), or more than 64 flips per
-/// cell. The caller deals with the points that are not vertices (they may
-/// have to appear). Exact predicates (CGAL's Epick); sequential, so the result
-/// does not depend on the number of threads.
+/// regular triangulation of the same points under new weights, by the flip
+/// algorithm on the lifted points (x, |x|^2 - w) (Edelsbrunner & Shah,
+/// Algorithmica 15, 1996):
+/// - an edge whose opposite vertex lies strictly inside the power circle of
+///   the cell across it is not locally regular. If its quadrilateral is
+///   strictly convex, it is flipped (2-2). If not, and the reflex vertex has
+///   three cells, that vertex lies above the lifted triangle of its three
+///   neighbours: it is hidden and its cells merge (3-1). Otherwise the edge
+///   waits until a flip next to it changes its quadrilateral;
+/// - then every point that is not a vertex (hidden before, or by a 3-1 flip)
+///   is located by a visibility walk and, if it lies strictly inside the power
+///   circle of its triangle, inserted (1-3) and flipped in, as in incremental
+///   construction (inserting only lowers the lifted surface, so a point found
+///   above it stays above).
+/// A locally convex lifted surface over the convex hull is the lower hull of
+/// its vertices; with every other point above it, the triangulation is regular.
+/// Returns false, leaving `tc` to be rebuilt, when an edge is left non-regular,
+/// a point to insert lies on an edge, a walk leaves the hull, or after more
+/// than 64 flips per cell. Exact predicates (CGAL's Epick); sequential, so the
+/// result does not depend on the number of threads. Cells keep their order;
+/// merged ones are dropped at the end. `regular_already`: the triangulation is
+/// regular for these weights; only the points that are not vertices (e.g. new
+/// ones, `present` 0) are checked.
 template <class Points, class Weights>
-bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weights& weights) {
+bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weights& weights, bool regular_already = false) {
   using K = CGAL::Epick;
   const auto power_side = K().power_side_of_oriented_power_circle_2_object();
   const auto orientation = K().orientation_2_object();
@@ -244,10 +254,11 @@ bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weig
   const std::size_t cells = tc.cells.size();
   std::vector<std::pair<Index, int>> stack;  // (cell, position of the vertex opposite the edge)
   stack.reserve(cells * 3 / 2 + 16);
-  for (std::size_t c = 0; c < cells; ++c)
+  for (std::size_t c = 0; c < cells && !regular_already; ++c)
     for (int p = 0; p < 3; ++p)
       if (tc.adjacent[c][p] > Index(c)) stack.push_back({Index(c), p});
   std::vector<std::pair<Index, int>> waiting;  // non-regular edges with a non-convex quadrilateral
+  std::vector<Index> merged;                   // cells a 3-1 flip emptied (cells[c][0] = -1), reused by 1-3
   std::size_t flips = 0;
   // The quadrilateral of the edge of cell c opposite its vertex at position p:
   // c = (x, a, b) counter-clockwise, its neighbour d = (y, b, a) across (a, b).
@@ -266,36 +277,162 @@ bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weig
   auto regular = [&](const Quad& q) {
     return power_side(weighted(q.x), weighted(q.a), weighted(q.b), weighted(q.y)) != CGAL::ON_POSITIVE_SIDE;
   };
-  // Invariant: every edge neither on the stack nor waiting is locally regular
-  // (a flip pushes the four edges whose triangles it changes).
-  while (!stack.empty()) {
-    const auto [c, p] = stack.back();
-    stack.pop_back();
-    if (tc.adjacent[std::size_t(c)][p] < 0) continue;
-    const Quad q = quad(c, p);
-    if (regular(q)) continue;
-    const auto [d, x, a, b, y] = q;
-    if (orientation(bare(x), bare(a), bare(y)) != CGAL::LEFT_TURN ||
-        orientation(bare(x), bare(y), bare(b)) != CGAL::LEFT_TURN) {
-      waiting.push_back({c, p});  // not convex: a flip next to it may make it so
-      continue;
+  auto push_edges = [&](Index c) {
+    for (int p = 0; p < 3; ++p) stack.push_back({c, p});
+  };
+  // 3-1: vertex v with exactly the cells c, d, e leaves; c becomes the
+  // triangle `outer` (counter-clockwise) of its three neighbours.
+  auto hide = [&](Index v, Index c, Index d, Index e, const std::array<Index, 3>& outer) {
+    std::array<Index, 3> adj{};
+    for (int k = 0; k < 3; ++k)
+      for (Index old : {c, d, e}) {  // the old cell without outer[k] has the edge opposite it
+        const auto& s = tc.cells[std::size_t(old)];
+        if (s[0] != outer[k] && s[1] != outer[k] && s[2] != outer[k]) {
+          adj[k] = tc.adjacent[std::size_t(old)][position(old, v)];
+          break;
+        }
+      }
+    for (Index a : adj) repoint(a, d, c), repoint(a, e, c);
+    store(c, outer, adj);
+    for (Index k : {d, e}) {
+      tc.cells[std::size_t(k)] = {-1, -1, -1};
+      tc.adjacent[std::size_t(k)] = {-1, -1, -1};
+      merged.push_back(k);
     }
-    if (++flips > 64 * cells) return false;
-    const Index n_bx = tc.adjacent[std::size_t(c)][position(c, a)], n_xa = tc.adjacent[std::size_t(c)][position(c, b)];
-    const Index n_ay = tc.adjacent[std::size_t(d)][position(d, b)], n_yb = tc.adjacent[std::size_t(d)][position(d, a)];
-    store(c, {x, a, y}, {n_ay, d, n_xa});  // c' = (x, a, y)
-    store(d, {x, y, b}, {n_yb, n_bx, c});  // d' = (x, y, b)
-    repoint(n_ay, d, c);
-    repoint(n_bx, c, d);
-    stack.push_back({c, position(c, x)});  // edge (a, y)
-    stack.push_back({c, position(c, y)});  // edge (x, a)
-    stack.push_back({d, position(d, x)});  // edge (y, b)
-    stack.push_back({d, position(d, y)});  // edge (b, x)
+    tc.present[std::size_t(v)] = 0;
+    push_edges(c);
+  };
+  // Invariant: every edge neither on the stack nor waiting is locally regular
+  // (a flip pushes the edges whose triangles it changes).
+  auto flip_all = [&]() {
+    while (!stack.empty()) {
+      const auto [c, p] = stack.back();
+      stack.pop_back();
+      if (tc.adjacent[std::size_t(c)][p] < 0) continue;  // a hull edge, or a merged cell
+      const Quad q = quad(c, p);
+      if (regular(q)) continue;
+      const auto [d, x, a, b, y] = q;
+      if (++flips > 64 * cells) return false;
+      const auto turn_a = orientation(bare(x), bare(a), bare(y)), turn_b = orientation(bare(x), bare(y), bare(b));
+      if (turn_a != CGAL::LEFT_TURN || turn_b != CGAL::LEFT_TURN) {
+        // Not convex. A reflex vertex with three cells, c, d and e, is hidden.
+        const Index e_a = tc.adjacent[std::size_t(c)][position(c, b)], e_b = tc.adjacent[std::size_t(c)][position(c, a)];
+        if (turn_a == CGAL::RIGHT_TURN && e_a >= 0 && e_a == tc.adjacent[std::size_t(d)][position(d, b)]) {
+          hide(a, c, d, e_a, {y, b, x});
+        } else if (turn_b == CGAL::RIGHT_TURN && e_b >= 0 && e_b == tc.adjacent[std::size_t(d)][position(d, a)]) {
+          hide(b, c, d, e_b, {x, a, y});
+        } else {
+          waiting.push_back({c, p});  // a flip next to it may make it convex
+        }
+        continue;
+      }
+      const Index n_bx = tc.adjacent[std::size_t(c)][position(c, a)], n_xa = tc.adjacent[std::size_t(c)][position(c, b)];
+      const Index n_ay = tc.adjacent[std::size_t(d)][position(d, b)], n_yb = tc.adjacent[std::size_t(d)][position(d, a)];
+      store(c, {x, a, y}, {n_ay, d, n_xa});  // c' = (x, a, y)
+      store(d, {x, y, b}, {n_yb, n_bx, c});  // d' = (x, y, b)
+      repoint(n_ay, d, c);
+      repoint(n_bx, c, d);
+      stack.push_back({c, position(c, x)});  // edge (a, y)
+      stack.push_back({c, position(c, y)});  // edge (x, a)
+      stack.push_back({d, position(d, x)});  // edge (y, b)
+      stack.push_back({d, position(d, y)});  // edge (b, x)
+    }
+    // A waiting entry names the edge of cell c opposite position p at the time;
+    // if the cell changed since, a flip pushed (and checked) its edges again.
+    for (const auto& [c, p] : waiting)
+      if (tc.adjacent[std::size_t(c)][p] >= 0 && !regular(quad(c, p))) return false;
+    waiting.clear();
+    return true;
+  };
+  if (!flip_all()) return false;
+
+  // The points that are not vertices: located from a cell of the vertex before
+  // them (nearby: points come in spatial order), inserted if below the surface.
+  const Index total = Index(tc.present.size());
+  std::vector<Index> cell_of;
+  Index last = -1;
+  for (Index p = 0; p < total; ++p) {
+    if (tc.present[std::size_t(p)]) continue;
+    if (cell_of.empty()) {
+      cell_of.assign(std::size_t(total), -1);
+      for (std::size_t c = 0; c < tc.cells.size(); ++c)
+        for (Index v : tc.cells[c])
+          if (v >= 0) cell_of[std::size_t(v)] = Index(c);
+    }
+    auto live = [&](Index c) { return c >= 0 && tc.cells[std::size_t(c)][0] >= 0; };  // not merged away since
+    Index t = live(last) ? last : -1;
+    for (Index q = p - 1; q >= 0 && q >= p - 8; --q)
+      if (tc.present[std::size_t(q)] && live(cell_of[std::size_t(q)])) {
+        t = cell_of[std::size_t(q)];
+        break;
+      }
+    for (std::size_t c = 0; t < 0 && c < tc.cells.size(); ++c)
+      if (live(Index(c))) t = Index(c);
+    // Visibility walk: cross an edge that has p strictly on its other side.
+    bool on_edge = false;
+    for (std::size_t steps = 0;; ++steps) {
+      if (steps > tc.cells.size()) return false;
+      const auto r = ccw_from(t, 0);
+      const auto& s = tc.cells[std::size_t(t)];
+      Index next = t;
+      on_edge = false;
+      for (int k = 0; k < 3 && next == t; ++k) {
+        const auto o = orientation(bare(s[r[k]]), bare(s[r[(k + 1) % 3]]), bare(p));
+        if (o == CGAL::RIGHT_TURN) next = tc.adjacent[std::size_t(t)][r[(k + 2) % 3]];
+        on_edge = on_edge || o == CGAL::COLLINEAR;
+      }
+      if (next < 0) return false;  // outside the hull
+      if (next == t) break;
+      t = next;
+    }
+    last = t;
+    const auto r = ccw_from(t, 0);
+    const std::array<Index, 3> v{tc.cells[std::size_t(t)][r[0]], tc.cells[std::size_t(t)][r[1]],
+                                 tc.cells[std::size_t(t)][r[2]]};
+    if (power_side(weighted(v[0]), weighted(v[1]), weighted(v[2]), weighted(p)) != CGAL::ON_POSITIVE_SIDE) continue;
+    if (on_edge) return false;  // would need a 2-4 split
+    // 1-3: (a, b, p), (b, c, p), (c, a, p) for t = (a, b, c).
+    const std::array<Index, 3> across{tc.adjacent[std::size_t(t)][r[2]], tc.adjacent[std::size_t(t)][r[0]],
+                                      tc.adjacent[std::size_t(t)][r[1]]};  // (a, b), (b, c), (c, a)
+    std::array<Index, 3> cell{t, -1, -1};
+    for (int k = 1; k < 3; ++k) {
+      if (merged.empty()) {
+        cell[k] = Index(tc.cells.size());
+        tc.cells.push_back({-1, -1, -1});
+        tc.adjacent.push_back({-1, -1, -1});
+        tc.orientation.push_back(1);
+      } else {
+        cell[k] = merged.back();
+        merged.pop_back();
+      }
+    }
+    for (int k = 0; k < 3; ++k) {
+      store(cell[k], {v[k], v[(k + 1) % 3], p}, {cell[(k + 1) % 3], cell[(k + 2) % 3], across[k]});
+      if (k > 0) repoint(across[k], t, cell[k]);
+      stack.push_back({cell[k], position(cell[k], p)});
+    }
+    tc.present[std::size_t(p)] = 1;
+    cell_of[std::size_t(p)] = t;
+    if (!flip_all()) return false;
   }
-  // A waiting entry names the edge of cell c opposite position p at the time;
-  // if the cell changed since, a flip pushed (and checked) its edges again.
-  for (const auto& [c, p] : waiting)
-    if (tc.adjacent[std::size_t(c)][p] >= 0 && !regular(quad(c, p))) return false;
+  if (merged.empty()) return true;
+  // Drop the merged cells, keeping the order of the others.
+  std::vector<Index> renumber(tc.cells.size(), -1);
+  std::size_t live = 0;
+  for (std::size_t c = 0; c < tc.cells.size(); ++c) {
+    if (tc.cells[c][0] < 0) continue;
+    renumber[c] = Index(live);
+    tc.cells[live] = tc.cells[c];
+    tc.adjacent[live] = tc.adjacent[c];
+    tc.orientation[live] = tc.orientation[c];
+    ++live;
+  }
+  tc.cells.resize(live);
+  tc.adjacent.resize(live);
+  tc.orientation.resize(live);
+  for (auto& adj : tc.adjacent)
+    for (auto& a : adj)
+      if (a >= 0) a = renumber[std::size_t(a)];
   return true;
 }
 }  // namespace detail
