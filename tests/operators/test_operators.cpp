@@ -232,6 +232,30 @@ TEST(Laplacian, Proposition246OnRandomAndDegenerateInputs) {
     }
 }
 
+// The capacity solver assembles Δ in the diagram's spatial numbering, into a
+// reused matrix: the same entries, permuted; a periodic diagram repeats pairs.
+TEST(Laplacian, RenumberedAssemblyIsThePermutedLaplacian) {
+  for (const pdm::AnyDomain<2>& domain : {pdm::AnyDomain<2>(pdm::Box<2>()), pdm::AnyDomain<2>(pdm::PeriodicBox<2>())}) {
+    auto w = pdm_test::random_weights(80, 0.002, 41);
+    for (int k = 0; k < 80; k += 9) w[k] = -0.2;  // hidden sites
+    const pdm::PowerDiagram<2> pd(domain, pdm_test::random_sites<2>(80, 42, 0, 1, 0.01), w);
+    const auto rank = pd.spatial_rank();
+    const Dense l = Dense(pdm::laplacian(pd));
+    Eigen::SparseMatrix<double> renumbered = pdm::laplacian(pd);  // storage to reuse
+    pdm::detail::assemble_laplacian(renumbered, pd.size(), pdm::detail::facet_view(pd), {}, rank);
+    const Dense r = Dense(renumbered);
+    double diff = 0;
+    for (Index i = 0; i < pd.size(); ++i)
+      for (Index j = 0; j < pd.size(); ++j) diff = std::max(diff, std::abs(r(rank[i], rank[j]) - l(i, j)));
+    EXPECT_LT(diff, 1e-14 * l.cwiseAbs().maxCoeff());
+    EXPECT_EQ(renumbered.nonZeros(), pdm::laplacian(pd).nonZeros());
+    std::vector<char> mask(80, 0);
+    mask[3] = 1;
+    EXPECT_THROW(pdm::detail::assemble_laplacian(renumbered, pd.size(), pdm::detail::facet_view(pd), mask, rank),
+                 pdm::invalid_input);
+  }
+}
+
 TEST(Laplacian, PeriodicKernelAndShiftedLinearPrecision) {
   pdm::PowerDiagram<2> pd(pdm::PeriodicBox<2>(pdm::Vec<2>(0, 0), pdm::Vec<2>(2, 1)),
                           pdm_test::random_sites<2>(50, 17, 0, 1, 0.01), pdm_test::random_weights(50, 0.002, 18));

@@ -100,67 +100,77 @@ void apply_dirichlet_square(SparseMatrix<Scalar>& a, std::span<const char> mask)
   a += id;
 }
 
-/// Δ assembled column by column (it is rebuilt at every Newton step of the
-/// capacity solver, so it avoids the triplet sort): each facet adds A/l to the
-/// diagonal of both ends and -A/l off the diagonal; repeated pairs (periodic
-/// images) are merged, self-facets (i = j) cancel.
+/// Δ assembled column by column into `l` (it is rebuilt at every Newton step
+/// of the capacity solver, so it avoids the triplet sort and reuses l's
+/// storage: fresh pages of a few hundred MB cost more than the assembly at
+/// 10^6 cells): each facet adds -A/l off the diagonal at (i, j) and (j, i);
+/// the diagonal is minus the column's sum; repeated pairs (periodic images)
+/// are merged, self-facets (i = j) cancel. Cell i is row and column number[i]
+/// (a permutation; empty: i): with a spatial numbering in the order of the
+/// facets, the assembly walks memory nearly in order.
 template <int D, class Scalar>
-SparseMatrix<Scalar> assemble_laplacian(Index n, const FacetView<D, Scalar>& v, std::span<const char> mask) {
+void assemble_laplacian(SparseMatrix<Scalar>& l, Index n, const FacetView<D, Scalar>& v, std::span<const char> mask,
+                        std::span<const Index> number = {}) {
   check_mask(mask, n);
+  if (!mask.empty() && !number.empty()) throw invalid_input("assemble_laplacian: a Dirichlet mask with a renumbering");
   using StorageIndex = typename SparseMatrix<Scalar>::StorageIndex;
-  std::vector<Index> start(n + 1, 0);
+  auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
+  l.resize(n, n);  // keeps the storage
+  StorageIndex* outer = l.outerIndexPtr();
+  std::fill(outer, outer + n + 1, StorageIndex(1));  // the diagonal
+  outer[0] = 0;
   for (std::size_t k = 0; k < v.facets.size(); ++k) {
     const auto& f = v.facets[k];
     if (v.area(k) == 0 || f.i == f.j) continue;
-    ++start[f.i + 1];
-    ++start[f.j + 1];
+    ++outer[at(f.i) + 1];
+    ++outer[at(f.j) + 1];
   }
-  for (Index i = 0; i < n; ++i) start[i + 1] += start[i] + 1;  // + the diagonal
-  std::vector<StorageIndex> rows(start[n]);
-  std::vector<Scalar> vals(start[n], Scalar(0));
-  std::vector<Index> fill(n);
-  for (Index i = 0; i < n; ++i) {
-    rows[start[i]] = StorageIndex(i);
-    fill[i] = start[i] + 1;
-  }
+  for (Index c = 0; c < n; ++c) outer[c + 1] += outer[c];
+  l.resizeNonZeros(Index(outer[n]));
+  StorageIndex* rows = l.innerIndexPtr();
+  Scalar* vals = l.valuePtr();
+  // outer[c] runs over column c while it fills, then is shifted back.
+  for (Index c = 0; c < n; ++c) rows[outer[c]] = StorageIndex(c), vals[outer[c]++] = Scalar(0);
   for (std::size_t k = 0; k < v.facets.size(); ++k) {
     const auto& f = v.facets[k];
     const Scalar a = v.area(k);
     if (a == 0 || f.i == f.j) continue;
     const Scalar w = a / f.length;  // (2.17)
-    vals[start[f.i]] += w;
-    vals[start[f.j]] += w;
-    rows[fill[f.i]] = StorageIndex(f.j), vals[fill[f.i]++] = -w;
-    rows[fill[f.j]] = StorageIndex(f.i), vals[fill[f.j]++] = -w;
+    const Index i = at(f.i), j = at(f.j);
+    rows[outer[i]] = StorageIndex(j), vals[outer[i]++] = -w;
+    rows[outer[j]] = StorageIndex(i), vals[outer[j]++] = -w;
   }
-  // Sort each (short) column by row and merge repeated rows.
-  std::vector<Index> size(n);
+  for (Index c = n; c > 0; --c) outer[c] = outer[c - 1];
+  outer[0] = 0;
+  // Sort each (short) column by row, merge repeated rows, set the diagonal,
+  // and close the gaps that merging left.
+  StorageIndex out = 0;
   for (Index c = 0; c < n; ++c) {
-    const Index b = start[c], e = start[c + 1];
-    for (Index x = b + 1; x < e; ++x)  // insertion sort: columns hold ~7 entries
-      for (Index y = x; y > b && rows[y - 1] > rows[y]; --y) std::swap(rows[y - 1], rows[y]), std::swap(vals[y - 1], vals[y]);
-    Index out = b;
-    for (Index x = b; x < e; ++x) {
-      if (out > b && rows[out - 1] == rows[x])
+    const StorageIndex b = outer[c], e = outer[c + 1];
+    for (StorageIndex x = b + 1; x < e; ++x)  // insertion sort: columns hold ~7 entries
+      for (StorageIndex y = x; y > b && rows[y - 1] > rows[y]; --y) std::swap(rows[y - 1], rows[y]), std::swap(vals[y - 1], vals[y]);
+    outer[c] = out;
+    StorageIndex diagonal = -1;
+    Scalar sum = 0;
+    for (StorageIndex x = b; x < e; ++x) {
+      if (out > outer[c] && rows[out - 1] == rows[x]) {
         vals[out - 1] += vals[x];
-      else
+      } else {
+        if (rows[x] == StorageIndex(c)) diagonal = out;
         rows[out] = rows[x], vals[out++] = vals[x];
+      }
+      sum += vals[x];
     }
-    size[c] = out - b;
+    vals[diagonal] = -sum;  // Σ_j A_ij/l_ij: the off-diagonal entries, negated
   }
-  SparseMatrix<Scalar> l(n, n);
-  Index nnz = 0;
-  for (Index c = 0; c < n; ++c) nnz += size[c];
-  l.resizeNonZeros(nnz);
-  Index pos = 0;
-  for (Index c = 0; c < n; ++c) {
-    l.outerIndexPtr()[c] = StorageIndex(pos);
-    std::copy(rows.begin() + start[c], rows.begin() + start[c] + size[c], l.innerIndexPtr() + pos);
-    std::copy(vals.begin() + start[c], vals.begin() + start[c] + size[c], l.valuePtr() + pos);
-    pos += size[c];
-  }
-  l.outerIndexPtr()[n] = StorageIndex(pos);
+  outer[n] = out;
+  l.resizeNonZeros(Index(out));
   apply_dirichlet_square(l, mask);
+}
+template <int D, class Scalar>
+SparseMatrix<Scalar> assemble_laplacian(Index n, const FacetView<D, Scalar>& v, std::span<const char> mask) {
+  SparseMatrix<Scalar> l;
+  assemble_laplacian(l, n, v, mask);
   return l;
 }
 

@@ -120,6 +120,11 @@ class PowerDiagram {
   /// How many update() calls repaired the last triangulation instead of
   /// rebuilding it (for benchmarks and tests).
   std::size_t repaired_updates() const { return repaired_updates_; }
+  /// Each site's position in the internal numbering (a Morton order of the
+  /// sites of the last rebuild): sites close in it are close in space, and
+  /// facets() comes in that order. Solvers number their unknowns by it for
+  /// memory locality (solve_capacities).
+  std::span<const Index> spatial_rank() const { return rank_; }
 
   /// Visits the signed orthoschemes whose sum is cell i (before non-convex
   /// clipping): visit(const Flag<D, D>&); flag.neighbour >= size() marks a ghost

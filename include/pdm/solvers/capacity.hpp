@@ -146,9 +146,12 @@ struct CapacityState {
   /// least capacity_parts), so a caller that needs the moments afterwards asks
   /// for them here and gets them without another pass.
   DensityMeasures<D, Scalar> measures;
-  /// The last Cholesky factor: the next solve starts with conjugate gradients
-  /// preconditioned by it (SpdSolver::solve_near).
+  /// The last Cholesky factor or multigrid hierarchy: the next solve starts
+  /// with conjugate gradients preconditioned by it (SpdSolver::solve_near).
   SpdSolver<Scalar> linear;
+  /// The numbering of the unknowns of the Newton systems (the complex's
+  /// spatial_rank() when it has one; empty: the cells' indices).
+  std::vector<Index> numbering;
 };
 
 /// Solves for the weights of `c` that give cell i the mass targets[i] under
@@ -229,6 +232,8 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   };
 
   SpdSolver<Scalar>& solver = state.linear;
+  // A spatial numbering needs no breadth-first renumbering for the multigrid.
+  solver.set_renumbering(!requires { c.spatial_rank(); });
   using LinearSolver = CapacityOptions::LinearSolver;
   solver.set_preconditioner(options.linear_solver == LinearSolver::multigrid ||
                                     (options.linear_solver == LinearSolver::automatic && n >= options.multigrid_threshold)
@@ -237,6 +242,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   const int analyses0 = solver.analyses(), factorizations0 = solver.factorizations(),
             multigrid_setups0 = solver.multigrid_setups(), cg_iterations0 = solver.cg_iterations();
   std::vector<Index> root;
+  SparseMatrix<Scalar> h;  // the Newton matrix, its storage reused from step to step
   auto max_error = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {
     Scalar e = 0;
     for (Index i = 0; i < n; ++i) e = std::max(e, std::abs(mass[i] - tgt[i]) / tgt[i]);
@@ -278,13 +284,22 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       }
       if (err <= tol || norm <= residual_tol) return Outcome::converged;
       if (result.iterations >= options.max_iterations) return Outcome::out_of_iterations;
-      // (2.22) ½Δ^ρ δw = V̄ - V^ρ, one weight pinned per component.
+      // (2.22) ½Δ^ρ δw = V̄ - V^ρ, one weight pinned per component; cell i
+      // is unknown at(i) (the complex's spatial numbering, when it has one).
       watch.lap();
-      SparseMatrix<Scalar> h = laplacian(c, mm);
+      if constexpr (requires { c.spatial_rank(); }) {
+        const auto r = c.spatial_rank();
+        if (!std::equal(r.begin(), r.end(), state.numbering.begin(), state.numbering.end())) {
+          state.numbering.assign(r.begin(), r.end());
+          solver.drop_preconditioner();  // built for another numbering
+        }
+      }
+      const std::span<const Index> number = state.numbering;
+      auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
+      detail::assemble_laplacian(h, n, detail::facet_view(c, mm, false), {}, number);
       h *= Scalar(0.5);
       detail::laplacian_components(c, mm.facet_mass, root);
       Vector rhs(n);
-      for (Index i = 0; i < n; ++i) rhs[i] = tgt[i] - mm.mass[i];
       {
         // Σ_i (V̄_i - V_i) vanishes only up to the round-off of the measures;
         // project the right-hand side onto the range of Δ^ρ (zero mean per
@@ -292,17 +307,17 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
         // landing on the pinned one.
         std::vector<Scalar> sum(n, Scalar(0));
         std::vector<Index> count(n, 0);
-        for (Index i = 0; i < n; ++i) sum[root[i]] += rhs[i], ++count[root[i]];
-        for (Index i = 0; i < n; ++i) rhs[i] -= sum[root[i]] / Scalar(count[root[i]]);
+        for (Index i = 0; i < n; ++i) sum[root[i]] += tgt[i] - mm.mass[i], ++count[root[i]];
+        for (Index i = 0; i < n; ++i) rhs[at(i)] = tgt[i] - mm.mass[i] - sum[root[i]] / Scalar(count[root[i]]);
         std::vector<Index> pin(n, -1);  // per component root: the cell with the largest diagonal
         std::vector<Scalar> best(n, Scalar(-1));
         for (Index i = 0; i < n; ++i) {
-          const Scalar d = h.coeff(i, i);
+          const Scalar d = h.coeff(at(i), at(i));
           if (d > best[root[i]]) best[root[i]] = d, pin[root[i]] = i;
         }
         for (Index i = 0; i < n; ++i) {
           if (root[i] != i) continue;
-          const Index p = pin[i];
+          const Index p = at(pin[i]);
           if (best[i] > 0) {
             h.coeffRef(p, p) += best[i];
           } else {  // an isolated cell: Newton cannot move it
@@ -336,7 +351,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       Scalar t = 1;
       bool accepted = false;
       for (int halving = 0; halving <= options.max_halvings; ++halving, t /= 2) {
-        for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * dw[i];
+        for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * dw[at(i)];
         if (!update(w)) continue;
         mm = measure_now();
         add_floor(mm, floor);

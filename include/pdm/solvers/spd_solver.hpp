@@ -53,6 +53,17 @@ class SpdSolver {
     preconditioner_ = p;
   }
 
+  /// Whether the multigrid path renumbers each system breadth-first first
+  /// (default). A caller whose numbering already has locality (e.g. a
+  /// diagram's spatial_rank()) turns it off and saves the permuted copy.
+  void set_renumbering(bool on) {
+    if (on != renumber_) live_ = Live::none;
+    renumber_ = on;
+  }
+  /// Drops the current preconditioner: the next solve_near builds a new one
+  /// (e.g. when the caller's numbering of the unknowns changed).
+  void drop_preconditioner() { live_ = Live::none; }
+
   /// Name of the backend, for logs and benchmark notes.
   static const char* backend() {
 #ifdef PDM_HAVE_CHOLMOD
@@ -153,30 +164,37 @@ class SpdSolver {
   }
   /// solve_near with multigrid, on the system renumbered in breadth-first
   /// order (computed for the first system of each size and kept: the
-  /// Laplacians of nearby diagrams have nearly the same graph). False when
-  /// multigrid fails (the caller factorizes).
+  /// Laplacians of nearby diagrams have nearly the same graph) unless
+  /// renumbering is off. False when multigrid fails (the caller factorizes).
   bool multigrid_solve(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations) {
     const Index n = a.rows();
-    if (Index(order_.size()) != n) {
-      order_ = detail::breadth_first_order(a);
-      rank_.resize(order_.size());
-      for (std::size_t k = 0; k < order_.size(); ++k) rank_[std::size_t(order_[k])] = Index(k);
+    if (renumber_) {
+      if (Index(order_.size()) != n) {
+        order_ = detail::breadth_first_order(a);
+        rank_.resize(order_.size());
+        for (std::size_t k = 0; k < order_.size(); ++k) rank_[std::size_t(order_[k])] = Index(k);
+      }
+      detail::permute_symmetric(a, order_, rank_, permuted_);
+      permuted_b_.resize(n);
+      for (Index k = 0; k < n; ++k) permuted_b_[k] = b[order_[k]];
     }
-    detail::permute_symmetric(a, order_, rank_, permuted_);
-    permuted_b_.resize(n);
-    for (Index k = 0; k < n; ++k) permuted_b_[k] = b[order_[k]];
+    const Matrix& m = renumber_ ? permuted_ : a;
+    const Vector& mb = renumber_ ? permuted_b_ : b;
+    Vector& mx = renumber_ ? permuted_x_ : x;
     auto done = [&] {
-      x.resize(n);
-      for (Index k = 0; k < n; ++k) x[order_[k]] = permuted_x_[k];
+      if (renumber_) {
+        x.resize(n);
+        for (Index k = 0; k < n; ++k) x[order_[k]] = permuted_x_[k];
+      }
       return true;
     };
     // An old hierarchy may take up to twice the iterations its first system took.
     if (live_ == Live::multigrid && multigrid_.size() == n &&
-        preconditioned_cg(permuted_, permuted_b_, permuted_x_, tolerance, std::max(max_iterations, 2 * fresh_iterations_)))
+        preconditioned_cg(m, mb, mx, tolerance, std::max(max_iterations, 2 * fresh_iterations_)))
       return done();
     try {
       Clock setup{setup_seconds_};
-      multigrid_.setup(permuted_);
+      multigrid_.setup(m);
       live_ = Live::multigrid;
       ++multigrid_setups_;
     } catch (const std::invalid_argument&) {
@@ -184,7 +202,7 @@ class SpdSolver {
       return false;
     }
     const int before = cg_iterations_;
-    if (!preconditioned_cg(permuted_, permuted_b_, permuted_x_, tolerance, 10 * max_iterations)) return false;
+    if (!preconditioned_cg(m, mb, mx, tolerance, 10 * max_iterations)) return false;
     fresh_iterations_ = cg_iterations_ - before;
     return done();
   }
@@ -224,7 +242,7 @@ class SpdSolver {
   Live live_ = Live::none;
   Impl impl_;
   AggregationMultigrid<Scalar> multigrid_;
-  bool has_pattern_ = false, ok_ = false;
+  bool has_pattern_ = false, ok_ = false, renumber_ = true;
   Eigen::Index rows_ = 0;
   std::vector<typename Matrix::StorageIndex> outer_, inner_;
   int analyses_ = 0, factorizations_ = 0, multigrid_setups_ = 0, cg_iterations_ = 0;
