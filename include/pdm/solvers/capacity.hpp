@@ -293,6 +293,9 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
           state.numbering.assign(r.begin(), r.end());
           solver.drop_preconditioner();  // built for another numbering
         }
+      } else if (!state.numbering.empty()) {  // a state used with a diagram before
+        state.numbering.clear();
+        solver.drop_preconditioner();
       }
       const std::span<const Index> number = state.numbering;
       auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
