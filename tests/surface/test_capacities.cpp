@@ -5,7 +5,10 @@
 
 #include <Eigen/SparseCholesky>
 
+#include <random>
+
 #include "pdm/io/mesh_io.hpp"
+#include "pdm/power/power_diagram.hpp"
 #include "pdm/solvers/capacity.hpp"
 #include "pdm/surface/dec.hpp"
 #include "pdm/surface/delaunay.hpp"
@@ -86,6 +89,26 @@ void round_trip(const pdm::SurfaceMesh<>& mesh, double frac, unsigned seed, cons
     ASSERT_TRUE(result.converged) << name << ": " << result.message;
     EXPECT_LT(error(wt), 1e-6 * scale) << name << " after " << result.iterations << " Newton steps";
     ::testing::Test::RecordProperty(std::string(name) + "_solve_capacities_steps", result.iterations);
+  }
+  // the same with a CapacityState that served a power diagram (more cells,
+  // numbered by its spatial_rank()) first
+  {
+    pdm::CapacityState<3> state;
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0.01, 0.99);
+    pdm::PointList<3> q(std::size_t(mesh.num_vertices()) + 37);
+    for (auto& x : q) x = pdm::Vec<3>(u(rng), u(rng), u(rng));
+    pdm::PowerDiagram<3> pd(pdm::Box<3>(), q);
+    const std::vector<double> equal(q.size(), 1.0 / double(q.size()));
+    pdm::CapacityOptions diagram_opt;
+    ASSERT_TRUE(pdm::solve_capacities(pd, std::span<const double>(equal), pdm::Uniform{}, diagram_opt, state).converged);
+    WT wt(mesh);
+    pdm::CapacityOptions opt;
+    opt.start_from_zero = true;
+    opt.tolerance = 1e-12;
+    const auto result = pdm::solve_capacities(wt, std::span<const double>(target), pdm::Uniform{}, opt, state);
+    ASSERT_TRUE(result.converged) << name << ": " << result.message;
+    EXPECT_LT(error(wt), 1e-6 * scale) << name << " with a state that served a power diagram";
   }
   // an independent damped Newton on ½Δ δw = V̄ - V
   {
