@@ -223,6 +223,52 @@ TEST(ImageDensity, ExactOnAnOffsetImageWithOblongPixels) {
   expect_exact_against_brute_force(pd, img, 0);
 }
 
+TEST(ImageDensity, SpatialCellPolygonsAreTheCellsInSpatialOrder) {
+  // The image integration reads cells by slot (position in spatial_order()):
+  // the same polygons, labels and sites as cell_polygon(i), hidden cells empty.
+  pdm::PointList<2> q = pdm_test::random_sites<2>(200, 31);
+  std::vector<double> w = pdm_test::random_weights(200, 0.02, 32);
+  w[7] = -0.05;  // hidden
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), q, w);
+  ASSERT_TRUE(pd.is_hidden(7));
+  std::vector<P2> poly;
+  std::vector<Index> labels;
+  P2 site;
+  for (Index k = 0; k < pd.size(); ++k) {
+    const Index i = pd.spatial_order()[std::size_t(k)];
+    EXPECT_EQ(pd.spatial_rank()[std::size_t(i)], k);
+    pd.spatial_cell_polygon(k, site, poly, labels);
+    const auto [expect_poly, expect_labels] = pd.cell_polygon(i);
+    EXPECT_EQ(site, pd.site(i)) << "slot " << k;
+    ASSERT_EQ(poly.size(), expect_poly.size()) << "slot " << k;
+    EXPECT_EQ(labels, expect_labels) << "slot " << k;
+    for (std::size_t e = 0; e < poly.size(); ++e) EXPECT_EQ(poly[e], expect_poly[e]) << "slot " << k;
+    EXPECT_EQ(poly.empty(), pd.is_hidden(i)) << "slot " << k;
+  }
+}
+
+TEST(ImageDensity, SegmentOnAPixelLineOfAnInexactGridTakesTheMean) {
+  // Pixels 1/3 wide (not a binary fraction), coordinates relative to an
+  // origin off the grid: the pixel lookup multiplies by 3 and may name either
+  // side of the line; a segment on the line still takes the mean of both.
+  pdm::ImageDensity img(3, 1, {1, 5, 2}, P2(0, 0), P2(1, 1));
+  for (const P2& origin : {P2(0.05, 0.1), P2(0.3, 0.7), P2(0.9, 0.35)}) {
+    const pdm::detail::ImageGrid grid{img, false, origin};
+    for (long line : {1L, 2L}) {
+      const double x = grid.line(0, line);
+      const std::vector<P2> poly = {P2(x - 0.1, 0.2 - origin[1]), P2(x, 0.2 - origin[1]), P2(x, 0.7 - origin[1])};
+      pdm::detail::BoundaryIntegrator integrator;
+      integrator.start(grid, poly);
+      pdm::SegmentIntegrals up, down;
+      integrator.edge(grid, poly[1], poly[2], &up);
+      integrator.edge(grid, poly[2], poly[1], &down);
+      const double mean = 0.5 * (img.pixel(0, int(line) - 1) + img.pixel(0, int(line)));
+      EXPECT_NEAR(up.mass, 0.5 * mean, 1e-15) << "line " << line;
+      EXPECT_NEAR(down.mass, 0.5 * mean, 1e-15) << "line " << line;
+    }
+  }
+}
+
 TEST(ImageDensity, AgreesWithSupersampling) {
   const auto img = random_image(8, 8, 4, 0.3);
   pdm::PointList<2> q = pdm_test::random_sites<2>(12, 5);

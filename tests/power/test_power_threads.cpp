@@ -89,3 +89,26 @@ TEST(PowerThreads, Box3DParallelInsertionBitwiseIdentical) {
   check_thread_independence<3>(pdm::Box<3>(), 1500, 1e-3, 52);
 }
 TEST(PowerThreads, Torus3DBitwiseIdentical) { check_thread_independence<3>(pdm::PeriodicBox<3>(), 1200, 1e-3, 53); }
+
+TEST(PowerThreads, Repair2DBitwiseIdentical) {
+  // A repair tests every edge in parallel before flipping in sequence: the
+  // same diagram for any thread count, and the same as a build from scratch.
+  ASSERT_GE(tbb::info::default_concurrency(), 2);
+  std::mt19937_64 rng(54);
+  const auto q = random_points<2>(20000, pdm::Vec<2>(0, 0), pdm::Vec<2>(1, 1), rng);
+  const auto w = random_weights(20000, 1e-4, rng), w2 = random_weights(20000, 2e-4, rng);
+  const pdm::PointList<2> qq(q.begin(), q.end());
+  auto repaired = [&](int threads) {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+    pdm::PowerDiagram<2> pd(pdm::Box<2>(), qq, w);
+    pd.set_weights(w2);
+    pd.update();
+    EXPECT_EQ(pd.repaired_updates(), 1u) << "a repair, not a rebuild";
+    return pd;
+  };
+  const auto two = repaired(2), one = repaired(1);
+  expect_bitwise_equal<2>(two, one);
+  double total = 0;
+  for (pdm::Index i = 0; i < two.size(); ++i) total += two.volume(i);
+  EXPECT_NEAR(total, 1.0, 1e-12);
+}

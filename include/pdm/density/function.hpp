@@ -96,7 +96,7 @@ DensityMeasures<C::dimension, typename C::Scalar> measure(const C& c,
   // Facet sums in the frame of the owner, about q_i: mass, ∫ρ(x - q_i), ∫ρ(x - q_i)(x - q_i)^T.
   PointList<D, Scalar> facet_moment(facet_moments ? facets.size() : 0, Point::Zero());
 
-  detail::for_each_cell(c, 16, [&](Index i, detail::NoScratch&) {
+  detail::for_each_cell(c, 16, [&](Index i, Index slot, detail::NoScratch&) {
     const Point qi = c.site(i);
     Scalar mass = 0, second = 0;
     Point moment = Point::Zero();
@@ -117,7 +117,7 @@ DensityMeasures<C::dimension, typename C::Scalar> measure(const C& c,
       if (!want_facets) return;
       const Scalar a = flag.facet_measure();
       if (a == 0) return;
-      const auto hit = locate->locate_extended(c, i, flag.neighbour);
+      const auto hit = locate->locate_extended(c, slot, flag.neighbour);
       if (hit.facet < 0 || !hit.owner) return;
       for (std::size_t q = 0; q < fr.size(); ++q) {
         Point y = Point::Zero();

@@ -125,10 +125,14 @@ struct ImageGrid {
   const ImageDensity& image;
   bool periodic;
   Vec<2> origin;  // o, subtracted from every coordinate
+  Vec<2> offset = origin - image.lower();                         // o - lower
+  Vec<2> inverse = image.pixel_size().cwiseInverse();  // pixels per unit length
   // Grid line k along axis a, relative to o.
   double line(int axis, long k) const { return image.lower()[axis] + k * image.pixel_size()[axis] - origin[axis]; }
+  // The grid cell containing `relative` (a multiplication, not a division:
+  // near a grid line it may name either side, which every caller allows).
   long cell_of(int axis, double relative) const {
-    const double v = (relative + origin[axis] - image.lower()[axis]) / image.pixel_size()[axis];
+    const double v = (relative + offset[axis]) * inverse[axis];
     const long k = long(v);  // floor, inline (std::floor is a library call without SSE4.1)
     return k - long(double(k) > v);
   }
@@ -140,10 +144,14 @@ struct ImageGrid {
 /// cells it separates.
 inline double segment_value(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& d, long b, long c) {
   const double v = grid.image.band_value(b, c, grid.periodic);
-  if (d[0] == 0 && grid.line(0, c) == a[0])  // on a vertical grid line
-    return 0.5 * (v + grid.image.band_value(b, c - 1, grid.periodic));
-  if (d[1] == 0 && grid.line(1, b) == a[1])  // on a horizontal grid line
-    return 0.5 * (v + grid.image.band_value(b - 1, c, grid.periodic));
+  if (d[0] == 0) {  // on a vertical grid line?
+    if (grid.line(0, c) == a[0]) return 0.5 * (v + grid.image.band_value(b, c - 1, grid.periodic));
+    if (grid.line(0, c + 1) == a[0]) return 0.5 * (v + grid.image.band_value(b, c + 1, grid.periodic));
+  }
+  if (d[1] == 0) {  // on a horizontal grid line?
+    if (grid.line(1, b) == a[1]) return 0.5 * (v + grid.image.band_value(b - 1, c, grid.periodic));
+    if (grid.line(1, b + 1) == a[1]) return 0.5 * (v + grid.image.band_value(b + 1, c, grid.periodic));
+  }
   return v;
 }
 
@@ -209,20 +217,20 @@ class BoundaryIntegrator {
     const Vec<2> d = b - a;
     const bool green = d[1] != 0 && columns_ > 0;
     if (!green && !segment) return;
-    // pieces between the grid lines crossed, by increasing t
+    // pieces between the grid lines crossed, by increasing t (a few: an
+    // insertion sort, where std::inplace_merge would allocate a buffer)
     ts_.clear();
     ts_.push_back(0);
     for (int axis = 0; axis < 2; ++axis) {
       if (d[axis] == 0) continue;
-      const std::size_t from = ts_.size();
-      const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]);
+      const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]), per = 1 / d[axis];
       for (long k = grid.cell_of(axis, lo) + 1; grid.line(axis, k) < hi; ++k) {
-        const double t = (grid.line(axis, k) - a[axis]) / d[axis];
+        const double t = (grid.line(axis, k) - a[axis]) * per;
         if (t > 0 && t < 1) ts_.push_back(t);
       }
-      if (d[axis] < 0) std::reverse(ts_.begin() + from, ts_.end());
-      std::inplace_merge(ts_.begin() + 1, ts_.begin() + from, ts_.end());
     }
+    for (std::size_t k = 2; k < ts_.size(); ++k)
+      for (std::size_t j = k; j > 1 && ts_[j] < ts_[j - 1]; --j) std::swap(ts_[j], ts_[j - 1]);
     ts_.push_back(1);
     const double len = segment ? d.norm() : 0;
     for (std::size_t k = 0; k + 1 < ts_.size(); ++k) {
@@ -343,17 +351,22 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
     detail::BoundaryIntegrator integrator;
   };
   // chunks of cells: one task per cell costs more in scheduling than small cells in integration
-  detail::for_each_cell<Scratch>(c, 64, [&](Index i, Scratch& s) {
-    if (c.is_hidden(i)) return;
-    const Point qi = c.site(i);
+  detail::for_each_cell<Scratch>(c, 64, [&](Index i, Index slot, Scratch& s) {
     auto& [poly, labels, integrator] = s;
-    c.cell_polygon(i, poly, labels);
+    Point qi;
+    if constexpr (requires { c.spatial_cell_polygon(slot, qi, poly, labels); }) {
+      c.spatial_cell_polygon(slot, qi, poly, labels);  // reads the diagram sequentially
+    } else {
+      if (c.is_hidden(i)) return;
+      qi = c.site(i);
+      c.cell_polygon(i, poly, labels);
+    }
     if (poly.size() < 3) return;
     for (auto& p : poly) p -= qi;
     const detail::ImageGrid grid{image, periodic, qi};
     integrator.start(grid, poly);
     for (std::size_t k = 0; k < poly.size(); ++k) {
-      const auto hit = want_facets ? locate->locate_extended(c, i, labels[k]) : FacetLocator<2, double>::Hit{};
+      const auto hit = want_facets ? locate->locate_extended(c, slot, labels[k]) : FacetLocator<2, double>::Hit{};
       const bool owned = hit.facet >= 0 && hit.owner;  // else ∂Ω, or integrated by the owner
       SegmentIntegrals seg;
       integrator.edge(grid, poly[k], poly[(k + 1) % poly.size()], owned ? &seg : nullptr);

@@ -26,13 +26,18 @@
 // shifted position; the kernel of Δ is the constants, and Δ q equals the
 // shift terms Σ_j A_ij/l_ij shift_ij (closedness of each cell).
 // Cells of zero volume get zero rows in G and L (never divided by).
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "pdm/core/concepts.hpp"
+#include "pdm/core/large_vector.hpp"
 #include "pdm/density/measures.hpp"
 
 namespace pdm {
@@ -114,29 +119,40 @@ void assemble_laplacian(SparseMatrix<Scalar>& l, Index n, const FacetView<D, Sca
   check_mask(mask, n);
   if (!mask.empty() && !number.empty()) throw invalid_input("assemble_laplacian: a Dirichlet mask with a renumbering");
   using StorageIndex = typename SparseMatrix<Scalar>::StorageIndex;
-  auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
+  // The facets' rows and columns, looked up once, in parallel: number[f.i]
+  // jumps through memory (the facets come in spatial order, their cells'
+  // indices do not), and the two passes below would pay for it twice.
+  LargeVector<std::array<StorageIndex, 2>> ends(v.facets.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, v.facets.size(), 8192), [&](const auto& r) {
+    for (std::size_t k = r.begin(); k < r.end(); ++k) {
+      const auto& f = v.facets[k];
+      ends[k] = number.empty() ? std::array{StorageIndex(f.i), StorageIndex(f.j)}
+                               : std::array{StorageIndex(number[std::size_t(f.i)]), StorageIndex(number[std::size_t(f.j)])};
+    }
+  });
   l.resize(n, n);  // keeps the storage
   StorageIndex* outer = l.outerIndexPtr();
   std::fill(outer, outer + n + 1, StorageIndex(1));  // the diagonal
   outer[0] = 0;
   for (std::size_t k = 0; k < v.facets.size(); ++k) {
-    const auto& f = v.facets[k];
-    if (v.area(k) == 0 || f.i == f.j) continue;
-    ++outer[at(f.i) + 1];
-    ++outer[at(f.j) + 1];
+    if (v.area(k) == 0 || ends[k][0] == ends[k][1]) continue;
+    ++outer[ends[k][0] + 1];
+    ++outer[ends[k][1] + 1];
   }
   for (Index c = 0; c < n; ++c) outer[c + 1] += outer[c];
+  // Room for 1/8 more entries: the next assembly of a nearby diagram (a few
+  // more facets) then reuses this storage instead of fresh pages.
+  if (l.data().allocatedSize() < Index(outer[n])) l.reserve(Index(outer[n]) + Index(outer[n]) / 8);
   l.resizeNonZeros(Index(outer[n]));
   StorageIndex* rows = l.innerIndexPtr();
   Scalar* vals = l.valuePtr();
   // outer[c] runs over column c while it fills, then is shifted back.
   for (Index c = 0; c < n; ++c) rows[outer[c]] = StorageIndex(c), vals[outer[c]++] = Scalar(0);
   for (std::size_t k = 0; k < v.facets.size(); ++k) {
-    const auto& f = v.facets[k];
     const Scalar a = v.area(k);
-    if (a == 0 || f.i == f.j) continue;
-    const Scalar w = a / f.length;  // (2.17)
-    const Index i = at(f.i), j = at(f.j);
+    const auto [i, j] = ends[k];
+    if (a == 0 || i == j) continue;
+    const Scalar w = a / v.facets[k].length;  // (2.17)
     rows[outer[i]] = StorageIndex(j), vals[outer[i]++] = -w;
     rows[outer[j]] = StorageIndex(i), vals[outer[j]++] = -w;
   }

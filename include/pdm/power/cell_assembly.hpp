@@ -48,11 +48,12 @@ int vertex_position(Index i, const S& s, Index c) {
 /// 2D: positions {r, a, b} in triangle s (ascending vertices, sign
 /// `orientation`) with s[r] = i and (s[r], s[a], s[b]) counter-clockwise.
 template <class S>
-std::array<int, 3> counter_clockwise_from(Index i, const S& s, int orientation, Index c) {
-  const int r = vertex_position(i, s, c);
-  const int a = r == 0 ? 1 : 0, b = r == 2 ? 1 : 2;
-  if (orientation * permutation_sign<3>({r, a, b}) > 0) return {r, a, b};
-  return {r, b, a};
+inline std::array<int, 3> counter_clockwise_from(Index i, const S& s, int orientation, Index c) {
+  const int r = s[0] == i ? 0 : s[1] == i ? 1 : s[2] == i ? 2 : vertex_position(i, s, c);  // (throws)
+  // (r, r+1, r+2) is an even permutation of (0, 1, 2): counter-clockwise iff orientation > 0
+  const int next = r == 2 ? 0 : r + 1, last = 3 - r - next;
+  if (orientation > 0) return {r, next, last};
+  return {r, last, next};
 }
 }  // namespace detail
 

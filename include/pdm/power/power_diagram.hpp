@@ -167,6 +167,19 @@ class PowerDiagram {
   {
     convex_cell_polygon(i, poly, labels);
   }
+  /// The cell at position k of spatial_order() (k is not a site index), its
+  /// site in `site`: a loop over k reads the diagram's memory sequentially,
+  /// where cell_polygon(i) for random i misses the cache on every cell.
+  void spatial_cell_polygon(Index k, Point& site, std::vector<Point>& poly, std::vector<Index>& labels) const
+    requires(D == 2)
+  {
+    poly.clear();
+    labels.clear();
+    if (k < 0 || k >= size()) return;
+    site = points_[k];
+    if (std::holds_alternative<Polygon2>(domain_) && hidden_[order_[k]]) return;  // outside a non-convex Ω
+    rank_polygon(k, poly, labels);
+  }
   /// The sites in Morton order (a permutation of 0..size()-1): loops over the
   /// cells in this order touch the diagram's memory nearly sequentially.
   std::span<const Index> spatial_order() const { return order_; }
@@ -313,7 +326,9 @@ class PowerDiagram {
     } else {
       if (cells_.dimension != 2 || cells_.adjacent.empty() || Index(order_.size()) != size()) return false;
       if (sites_changed_ && !std::visit([&](const auto& d) { return move_points(d); }, domain_)) return false;
-      for (Index k = 0; k < size(); ++k) point_weights_[k] = weights_[order_[k]];
+      tbb::parallel_for(tbb::blocked_range<Index>(0, size(), 8192), [&](const auto& r) {
+        for (Index k = r.begin(); k < r.end(); ++k) point_weights_[k] = weights_[order_[k]];
+      });
       for (std::size_t g = std::size_t(size()); g < points_.size(); ++g) point_weights_[g] = point_weights_[source_[g]];
       centers_current_ = false;
       if (!detail::flip_to_regular(cells_, points_, point_weights_)) return false;
@@ -333,7 +348,9 @@ class PowerDiagram {
     std::vector<HalfSpace<D, Scalar>> planes;
     if constexpr (!Dom::is_periodic) planes = d.halfspaces();
     const Index n = size();
-    for (Index k = 0; k < n; ++k) points_[k] = sites_[order_[k]];
+    tbb::parallel_for(tbb::blocked_range<Index>(0, n, 8192), [&](const auto& r) {
+      for (Index k = r.begin(); k < r.end(); ++k) points_[k] = sites_[order_[k]];
+    });
     for (std::size_t g = std::size_t(n); g < points_.size(); ++g) {
       const std::size_t k = g - std::size_t(n);
       if (ghost_plane_[k] == fixed_ghost) continue;
@@ -742,7 +759,13 @@ class PowerDiagram {
     poly.clear();
     labels.clear();
     if (i < 0 || i >= size() || hidden_[i]) return;
-    const Index k = rank_[i], n = size();
+    rank_polygon(rank_[i], poly, labels);
+  }
+  /// convex_cell_polygon of internal site k (buffers cleared by the caller).
+  void rank_polygon(Index k, std::vector<Point>& poly, std::vector<Index>& labels) const
+    requires(D == 2)
+  {
+    const Index n = size();
     const Index count = incidence_begin_[k + 1] - incidence_begin_[k];
     if (count == 0) return;
     // Counter-clockwise around q_k: triangle (k, a, b), positively oriented,
@@ -759,7 +782,7 @@ class PowerDiagram {
       labels.push_back(s[pb] < n ? order_[s[pb]] : s[pb]);
       t = cells_.adjacent[t][pa];
       if (t < 0 || (t == start) != (step + 1 == count))
-        throw numerical_error("PowerDiagram: cell " + std::to_string(i) + " is not closed (internal error)");
+        throw numerical_error("PowerDiagram: cell " + std::to_string(order_[k]) + " is not closed (internal error)");
     }
   }
 

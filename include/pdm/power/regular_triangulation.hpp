@@ -209,8 +209,9 @@ bool is_embedded(const TriangulationCells<2>& tc, const Points& points) {
 /// its vertices; with every other point above it, the triangulation is regular.
 /// Returns false, leaving `tc` to be rebuilt, when an edge is left non-regular,
 /// a point to insert lies on an edge, a walk leaves the hull, or after more
-/// than 64 flips per cell. Exact predicates (CGAL's Epick); sequential, so the
-/// result does not depend on the number of threads. Cells keep their order;
+/// than 64 flips per cell. Exact predicates (CGAL's Epick); the first test of
+/// every edge runs in parallel, the flips in sequence, so the result does not
+/// depend on the number of threads. Cells keep their order;
 /// merged ones are dropped at the end. `regular_already`: the triangulation is
 /// regular for these weights; only the points that are not vertices (e.g. new
 /// ones, `present` 0) are checked.
@@ -254,9 +255,6 @@ bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weig
   const std::size_t cells = tc.cells.size();
   std::vector<std::pair<Index, int>> stack;  // (cell, position of the vertex opposite the edge)
   stack.reserve(cells * 3 / 2 + 16);
-  for (std::size_t c = 0; c < cells && !regular_already; ++c)
-    for (int p = 0; p < 3; ++p)
-      if (tc.adjacent[c][p] > Index(c)) stack.push_back({Index(c), p});
   std::vector<std::pair<Index, int>> waiting;  // non-regular edges with a non-convex quadrilateral
   std::vector<Index> merged;                   // cells a 3-1 flip emptied (cells[c][0] = -1), reused by 1-3
   std::size_t flips = 0;
@@ -344,6 +342,20 @@ bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weig
     waiting.clear();
     return true;
   };
+  if (!regular_already) {
+    // The edges that are not locally regular, found in parallel (read-only;
+    // fixed chunks concatenated in order). The flips are those of a stack of
+    // every edge in the same order: the regular ones would be popped as no-ops,
+    // since a flip pushes every edge it changes and those are popped first.
+    constexpr std::size_t chunk = 4096;
+    std::vector<std::vector<std::pair<Index, int>>> found((cells + chunk - 1) / chunk);
+    tbb::parallel_for(std::size_t(0), found.size(), [&](std::size_t b) {
+      for (std::size_t c = b * chunk; c < std::min(cells, (b + 1) * chunk); ++c)
+        for (int p = 0; p < 3; ++p)
+          if (tc.adjacent[c][p] > Index(c) && !regular(quad(Index(c), p))) found[b].push_back({Index(c), p});
+    });
+    for (const auto& f : found) stack.insert(stack.end(), f.begin(), f.end());
+  }
   if (!flip_all()) return false;
 
   // The points that are not vertices: located from a cell of the vertex before

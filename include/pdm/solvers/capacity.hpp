@@ -23,6 +23,9 @@
 // ρ + ε ρ̄ (ρ̄ = mean density, ε = 1, 0.1, ...) and returns to ρ as soon as
 // every cell has mass, which also rescues a line search that stalls on a
 // density with disconnected support.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -114,24 +117,33 @@ struct Stopwatch {
   }
 };
 
-/// One cell per connected component of the graph of facets with positive
-/// mass; isolated cells (no such facet) are listed separately.
-template <Complex C>
-void laplacian_components(const C& c, const std::vector<typename C::Scalar>& facet_mass, std::vector<Index>& root) {
-  const Index n = c.size();
-  root.resize(n);
+/// root[k]: the smallest unknown of k's connected component in the graph of
+/// the negative off-diagonal entries of the Laplacian l (facets with positive
+/// mass). Walks l's columns in order: local in a spatial numbering.
+template <class Scalar>
+void laplacian_components(const SparseMatrix<Scalar>& l, std::vector<Index>& root) {
+  const Index n = l.rows();
+  root.resize(std::size_t(n));
   std::iota(root.begin(), root.end(), Index(0));
   auto find = [&](Index i) {
     while (root[i] != i) i = root[i] = root[root[i]];
     return i;
   };
-  const auto facets = c.facets();
-  for (std::size_t k = 0; k < facets.size(); ++k) {
-    if (!(facet_mass[k] > 0) || facets[k].i == facets[k].j) continue;
-    const Index a = find(facets[k].i), b = find(facets[k].j);
-    if (a != b) root[std::max(a, b)] = std::min(a, b);
-  }
+  for (Index c = 0; c < n; ++c)
+    for (typename SparseMatrix<Scalar>::InnerIterator it(l, c); it; ++it) {
+      if (it.index() >= c || !(it.value() < 0)) continue;
+      const Index a = find(c), b = find(it.index());
+      if (a != b) root[std::max(a, b)] = std::min(a, b);
+    }
   for (Index i = 0; i < n; ++i) root[i] = find(i);
+}
+
+/// Parallel loop over [0, n) (writes of entry i only).
+template <class F>
+void parallel_entries(Index n, F&& f) {
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 8192), [&](const tbb::blocked_range<Index>& r) {
+    for (Index i = r.begin(); i < r.end(); ++i) f(i);
+  });
 }
 
 }  // namespace detail
@@ -241,8 +253,11 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
                                 : Preconditioner::cholesky);
   const int analyses0 = solver.analyses(), factorizations0 = solver.factorizations(),
             multigrid_setups0 = solver.multigrid_setups(), cg_iterations0 = solver.cg_iterations();
-  std::vector<Index> root;
-  SparseMatrix<Scalar> h;  // the Newton matrix, its storage reused from step to step
+  // The Newton system and its work arrays, their storage reused from step to step.
+  SparseMatrix<Scalar> h;
+  Vector rhs, dw;
+  std::vector<Index> root, count, pin;
+  std::vector<Scalar> sum, best, w0(n), step(n);
   auto max_error = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {
     Scalar e = 0;
     for (Index i = 0; i < n; ++i) e = std::max(e, std::abs(mass[i] - tgt[i]) / tgt[i]);
@@ -301,28 +316,31 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
       detail::assemble_laplacian(h, n, detail::facet_view(c, mm, false), {}, number);
       h *= Scalar(0.5);
-      detail::laplacian_components(c, mm.facet_mass, root);
-      Vector rhs(n);
+      // Unknown k = at(i) from here on: every loop walks the numbered arrays in
+      // order (at 10^6 cells, loops that jump through them cost more than the
+      // assembly).
+      detail::laplacian_components(h, root);
+      rhs.resize(n);
+      detail::parallel_entries(n, [&](Index i) { rhs[at(i)] = tgt[i] - mm.mass[i]; });
       {
         // Σ_i (V̄_i - V_i) vanishes only up to the round-off of the measures;
         // project the right-hand side onto the range of Δ^ρ (zero mean per
         // component) so that this noise is spread over all cells instead of
         // landing on the pinned one.
-        std::vector<Scalar> sum(n, Scalar(0));
-        std::vector<Index> count(n, 0);
-        for (Index i = 0; i < n; ++i) sum[root[i]] += tgt[i] - mm.mass[i], ++count[root[i]];
-        for (Index i = 0; i < n; ++i) rhs[at(i)] = tgt[i] - mm.mass[i] - sum[root[i]] / Scalar(count[root[i]]);
-        std::vector<Index> pin(n, -1);  // per component root: the cell with the largest diagonal
-        std::vector<Scalar> best(n, Scalar(-1));
-        for (Index i = 0; i < n; ++i) {
-          const Scalar d = h.coeff(at(i), at(i));
-          if (d > best[root[i]]) best[root[i]] = d, pin[root[i]] = i;
+        sum.assign(n, Scalar(0)), count.assign(n, 0);
+        for (Index k = 0; k < n; ++k) sum[root[k]] += rhs[k], ++count[root[k]];
+        for (Index k = 0; k < n; ++k) rhs[k] -= sum[root[k]] / Scalar(count[root[k]]);
+        pin.assign(n, -1);  // per component root: the unknown with the largest diagonal
+        best.assign(n, Scalar(-1));
+        for (Index k = 0; k < n; ++k) {
+          const Scalar d = h.coeff(k, k);
+          if (d > best[root[k]]) best[root[k]] = d, pin[root[k]] = k;
         }
-        for (Index i = 0; i < n; ++i) {
-          if (root[i] != i) continue;
-          const Index p = at(pin[i]);
-          if (best[i] > 0) {
-            h.coeffRef(p, p) += best[i];
+        for (Index k = 0; k < n; ++k) {
+          if (root[k] != k) continue;
+          const Index p = pin[k];
+          if (best[k] > 0) {
+            h.coeffRef(p, p) += best[k];
           } else {  // an isolated cell: Newton cannot move it
             h.coeffRef(p, p) = Scalar(1);
             rhs[p] = 0;
@@ -338,7 +356,6 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       // the current max relative error (at most 1e-4) keeps the convergence
       // quadratic (Eisenstat & Walker, SISC 17, 1996) for fewer CG
       // iterations. (10% and 1e-2 cost 10 Newton steps instead of 6 at 10^6.)
-      Vector dw;
       const double setup0 = solver.setup_seconds(), solve0 = solver.solve_seconds();
       const Scalar final_forcing =
           std::clamp(Scalar(1e-2) * std::max(tol, residual_tol > 0 ? residual_tol / norm : Scalar(0)), Scalar(1e-10),
@@ -350,11 +367,12 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       result.timings.solve += solver.solve_seconds() - solve0;
       if (!solved) return Outcome::stalled;
       // Kitagawa-Mérigot-Thibert damping.
-      const std::vector<Scalar> w0 = w;
+      w0 = w;
+      detail::parallel_entries(n, [&](Index i) { step[i] = dw[at(i)]; });
       Scalar t = 1;
       bool accepted = false;
       for (int halving = 0; halving <= options.max_halvings; ++halving, t /= 2) {
-        for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * dw[at(i)];
+        for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * step[i];
         if (!update(w)) continue;
         mm = measure_now();
         add_floor(mm, floor);

@@ -141,6 +141,40 @@ void symmetric_times(const Matrix& a, const Vector& v, Vector& y) {
   });
 }
 
+/// Σ_{i < n} f(i) in parallel, over fixed blocks of indices summed in block
+/// order: the same value for every thread count. f may also write entry i of
+/// vectors (each i is visited once), which fuses vector updates with the dot
+/// products of conjugate gradients (one pass over memory instead of two).
+template <class Scalar, class F>
+Scalar blocked_sum(Index n, F&& f) {
+  constexpr Index block = 4096;
+  const Index blocks = (n + block - 1) / block;
+  Scalar partial[256];  // up to 2^20 entries on the stack, more in a vector
+  std::vector<Scalar> more(blocks > 256 ? std::size_t(blocks) : 0);
+  Scalar* part = blocks > 256 ? more.data() : partial;
+  tbb::parallel_for(tbb::blocked_range<Index>(0, blocks, 1), [&](const tbb::blocked_range<Index>& r) {
+    for (Index b = r.begin(); b < r.end(); ++b) {
+      Scalar s = 0;
+      for (Index i = b * block; i < std::min(n, (b + 1) * block); ++i) s += f(i);
+      part[b] = s;
+    }
+  });
+  Scalar s = 0;
+  for (Index b = 0; b < blocks; ++b) s += part[b];
+  return s;
+}
+
+/// y = a v and returns v · y (a symmetric, both triangles): one pass.
+template <class Matrix, class Vector>
+typename Matrix::Scalar symmetric_times_dot(const Matrix& a, const Vector& v, Vector& y) {
+  using Scalar = typename Matrix::Scalar;
+  y.resize(a.rows());
+  return blocked_sum<Scalar>(a.rows(), [&](Index i) {
+    y[i] = column_dot(a, i, v);
+    return v[i] * y[i];
+  });
+}
+
 /// A breadth-first order of the graph of a symmetric sparse matrix (one
 /// search per connected component, neighbours in storage order): order[k] is
 /// the old index of new index k. Neighbours end up a few "rings" apart, so
@@ -221,9 +255,8 @@ class AggregationMultigrid {
   void apply(const Vector& b, Vector& x) {
     if (levels_.empty() || b.size() != levels_[0].a.rows())
       throw std::invalid_argument("AggregationMultigrid::apply: no hierarchy of this size");
-    levels_[0].b = b;
-    cycle(0);
-    x = levels_[0].x;
+    x.resize(b.size());
+    cycle(0, b, x);
   }
 
   bool empty() const { return levels_.empty(); }
@@ -406,31 +439,33 @@ class AggregationMultigrid {
     return true;
   }
 
-  void cycle(std::size_t l) {
+  // One V-cycle on level l from x = 0 (level 0 works on the caller's vectors,
+  // the others on their level's b and x).
+  void cycle(std::size_t l, const Vector& b, Vector& x) {
     Level& level = levels_[l];
     if (l + 1 == levels_.size()) {
-      level.x = coarsest_.solve(level.b);
+      x = coarsest_.solve(b);
       return;
     }
     const Index n = level.a.rows();
     const Scalar omega = level.jacobi_weight;
     // Pre-smoothing from x = 0: the first sweep is x = ω D^-1 b.
-    rows(n, [&](Index i) { level.x[i] = omega * level.inv_diag[i] * level.b[i]; });
-    for (int s = 1; s < options_.smoothing_steps; ++s) sweep(level);
-    rows(n, [&](Index i) { level.r[i] = level.b[i] - column_dot(level.a, i, level.x); });
+    rows(n, [&](Index i) { x[i] = omega * level.inv_diag[i] * b[i]; });
+    for (int s = 1; s < options_.smoothing_steps; ++s) sweep(level, b, x);
+    rows(n, [&](Index i) { level.r[i] = b[i] - column_dot(level.a, i, x); });
     Level& next = levels_[l + 1];
     rows(next.a.rows(), [&](Index j) { next.b[j] = column_dot(level.p, j, level.r); });
-    cycle(l + 1);
-    rows(n, [&](Index i) { level.x[i] += column_dot(level.pt, i, next.x); });
-    for (int s = 0; s < options_.smoothing_steps; ++s) sweep(level);
+    cycle(l + 1, next.b, next.x);
+    rows(n, [&](Index i) { x[i] += column_dot(level.pt, i, next.x); });
+    for (int s = 0; s < options_.smoothing_steps; ++s) sweep(level, b, x);
   }
-  /// One damped Jacobi sweep on level.x (through level.r).
-  void sweep(Level& level) {
+  /// One damped Jacobi sweep on x (through level.r).
+  void sweep(Level& level, const Vector& b, Vector& x) {
     const Scalar omega = level.jacobi_weight;
     rows(level.a.rows(), [&](Index i) {
-      level.r[i] = level.x[i] + omega * level.inv_diag[i] * (level.b[i] - column_dot(level.a, i, level.x));
+      level.r[i] = x[i] + omega * level.inv_diag[i] * (b[i] - column_dot(level.a, i, x));
     });
-    level.x.swap(level.r);
+    x.swap(level.r);
   }
 
   Options options_;

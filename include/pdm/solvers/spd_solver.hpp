@@ -139,28 +139,46 @@ class SpdSolver {
   int analyses() const { return analyses_; }
 
  private:
+  // Conjugate gradients from x = 0, every vector operation fused with a dot
+  // product into one parallel pass (detail::blocked_sum: thread-count
+  // independent), the work vectors kept from solve to solve (fresh pages cost
+  // more than the arithmetic at 10^6 unknowns).
   bool preconditioned_cg(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations) {
-    const Scalar target = tolerance * b.norm();
-    x.setZero(b.size());
-    Vector r = b, z(b.size()), p, ap(b.size());
+    const Index n = b.size();
+    auto sum = [n](auto&& f) { return detail::blocked_sum<Scalar>(n, f); };
+    Vector &r = r_, &z = z_, &p = p_, &ap = ap_;
+    r.resize(n), z.resize(n), p.resize(n), ap.resize(n), x.resize(n);
+    Scalar rr = sum([&](Index i) {
+      x[i] = 0, r[i] = b[i];
+      return r[i] * r[i];
+    });
+    const Scalar target = tolerance * std::sqrt(rr);
     precondition(r, z);
-    p = z;
-    Scalar rz = r.dot(z);
+    Scalar rz = sum([&](Index i) {
+      p[i] = z[i];
+      return r[i] * z[i];
+    });
     for (int k = 0; k < max_iterations; ++k) {
-      if (r.norm() <= target) return true;
+      if (std::sqrt(rr) <= target) return true;
       ++cg_iterations_;
-      detail::symmetric_times(a, p, ap);  // a holds both triangles
-      const Scalar pap = p.dot(ap);
+      const Scalar pap = detail::symmetric_times_dot(a, p, ap);  // a holds both triangles
       if (!(pap > 0)) return false;
       const Scalar alpha = rz / pap;
-      x += alpha * p;
-      r -= alpha * ap;
+      rr = sum([&](Index i) {
+        x[i] += alpha * p[i];
+        r[i] -= alpha * ap[i];
+        return r[i] * r[i];
+      });
       precondition(r, z);
-      const Scalar rz_next = r.dot(z);
-      p = z + (rz_next / rz) * p;
+      const Scalar rz_next = sum([&](Index i) { return r[i] * z[i]; });
+      const Scalar beta = rz_next / rz;
+      sum([&](Index i) {
+        p[i] = z[i] + beta * p[i];
+        return Scalar(0);
+      });
       rz = rz_next;
     }
-    return r.norm() <= target;
+    return std::sqrt(rr) <= target;
   }
   /// solve_near with multigrid, on the system renumbered in breadth-first
   /// order (computed for the first system of each size and kept: the
@@ -250,6 +268,7 @@ class SpdSolver {
   std::vector<Index> order_, rank_;  // breadth-first renumbering for multigrid: new -> old, old -> new
   Matrix permuted_;
   Vector permuted_b_, permuted_x_;
+  Vector r_, z_, p_, ap_;  // conjugate gradients' work vectors
   double setup_seconds_ = 0, total_seconds_ = 0;  // in solve_near: building preconditioners, in all
 };
 
