@@ -92,7 +92,8 @@ TEST(PowerThreads, Torus3DBitwiseIdentical) { check_thread_independence<3>(pdm::
 
 TEST(PowerThreads, Repair2DBitwiseIdentical) {
   // A repair tests every edge in parallel before flipping in sequence: the
-  // same diagram for any thread count, and the same as a build from scratch.
+  // same diagram for any thread count (test_power_repair compares repairs
+  // with builds from scratch).
   ASSERT_GE(tbb::info::default_concurrency(), 2);
   std::mt19937_64 rng(54);
   const auto q = random_points<2>(20000, pdm::Vec<2>(0, 0), pdm::Vec<2>(1, 1), rng);

@@ -23,9 +23,6 @@
 // ρ + ε ρ̄ (ρ̄ = mean density, ε = 1, 0.1, ...) and returns to ρ as soon as
 // every cell has mass, which also rescues a line search that stalls on a
 // density with disconnected support.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -136,14 +133,6 @@ void laplacian_components(const SparseMatrix<Scalar>& l, std::vector<Index>& roo
       if (a != b) root[std::max(a, b)] = std::min(a, b);
     }
   for (Index i = 0; i < n; ++i) root[i] = find(i);
-}
-
-/// Parallel loop over [0, n) (writes of entry i only).
-template <class F>
-void parallel_entries(Index n, F&& f) {
-  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 8192), [&](const tbb::blocked_range<Index>& r) {
-    for (Index i = r.begin(); i < r.end(); ++i) f(i);
-  });
 }
 
 }  // namespace detail

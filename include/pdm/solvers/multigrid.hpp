@@ -141,6 +141,14 @@ void symmetric_times(const Matrix& a, const Vector& v, Vector& y) {
   });
 }
 
+/// f(i) for i < n in parallel (f writes entry i only).
+template <class F>
+void parallel_entries(Index n, F&& f) {
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 4096), [&](const tbb::blocked_range<Index>& r) {
+    for (Index i = r.begin(); i < r.end(); ++i) f(i);
+  });
+}
+
 /// Σ_{i < n} f(i) in parallel, over fixed blocks of indices summed in block
 /// order: the same value for every thread count. f may also write entry i of
 /// vectors (each i is visited once), which fuses vector updates with the dot
@@ -310,9 +318,7 @@ class AggregationMultigrid {
 
   template <class F>
   static void rows(Index n, F&& f) {
-    tbb::parallel_for(tbb::blocked_range<Index>(0, n, 4096), [&](const tbb::blocked_range<Index>& r) {
-      for (Index i = r.begin(); i < r.end(); ++i) f(i);
-    });
+    detail::parallel_entries(n, f);
   }
   static Scalar column_dot(const Matrix& m, Index j, const Vector& v) { return detail::column_dot(m, j, v); }
 

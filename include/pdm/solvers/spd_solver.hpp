@@ -172,10 +172,7 @@ class SpdSolver {
       precondition(r, z);
       const Scalar rz_next = sum([&](Index i) { return r[i] * z[i]; });
       const Scalar beta = rz_next / rz;
-      sum([&](Index i) {
-        p[i] = z[i] + beta * p[i];
-        return Scalar(0);
-      });
+      detail::parallel_entries(n, [&](Index i) { p[i] = z[i] + beta * p[i]; });
       rz = rz_next;
     }
     return std::sqrt(rr) <= target;
