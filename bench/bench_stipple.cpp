@@ -10,6 +10,8 @@
 // Counters: rounds (restarts + 1), steps (Lloyd + gradient), newton (capacity
 // iterations), err (final max relative capacity error), factor and cg (the
 // capacity solves' Cholesky factorizations and conjugate-gradient iterations),
+// restarts (capacity solves that a site hidden by the last move sent back to
+// zero weights),
 // cap_s (seconds in capacity solves), update_s, measure_s, linear_s (seconds
 // in diagram updates, density measures, linear algebra). Where the time goes
 // (diagram, clipping, exact integration, linear solves): run under `perf
@@ -60,6 +62,7 @@ void report(benchmark::State& state, const pdm::BlueNoiseResult<D>& r) {
   state.counters["err"] = r.max_relative_error;
   state.counters["factor"] = r.factorizations;
   state.counters["cg"] = r.cg_iterations;
+  state.counters["restarts"] = r.capacity_restarts;
   state.counters["cap_s"] = r.seconds_capacity;
   state.counters["update_s"] = r.timings.update;
   state.counters["measure_s"] = r.timings.measure;

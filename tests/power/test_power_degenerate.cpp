@@ -389,3 +389,36 @@ void check_translation_invariance(int n, std::uint64_t seed) {
 }
 TEST(PowerDegenerate, PeriodicTranslationInvariance2D) { check_translation_invariance<2>(200, 35); }
 TEST(PowerDegenerate, PeriodicTranslationInvariance3D) { check_translation_invariance<3>(150, 36); }
+
+// PowerDiagram::appearance: a hidden site given the reported weight minus a
+// little stays hidden, plus a little gets a cell (both checked on diagrams
+// built from scratch).
+TEST(PowerDegenerate, HiddenSitesAppearAtTheReportedWeight) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.05, 0.95), small(0, 1e-3);
+  const int n = 400;
+  pdm::PointList<2> q(n);
+  std::vector<double> w(n);
+  for (int i = 0; i < n; ++i) q[i] = pdm::Vec<2>(u(rng), u(rng)), w[i] = small(rng);
+  for (int i = 0; i < n; i += 8) w[i] = -0.01;  // far below its neighbours: hidden
+  const pdm::PowerDiagram<2> pd(pdm::Box<2>(), q, w);
+  int checked = 0;
+  pdm::Index hint = -1;
+  for (int i = 0; i < n; ++i) {
+    if (!pd.is_hidden(i)) continue;
+    const auto a = pd.appearance(pd.site(i), hint);
+    ASSERT_TRUE(a.has_value()) << i;
+    hint = a->triangle;
+    // away from ∂Ω, where the new cell (around the triangle's power vertex) lies inside Ω
+    if (std::abs(q[i][0] - 0.5) > 0.25 || std::abs(q[i][1] - 0.5) > 0.25) continue;
+    for (double side : {-1.0, 1.0}) {
+      auto moved = w;
+      moved[i] = a->weight + side * 1e-8;
+      const pdm::PowerDiagram<2> probe(pdm::Box<2>(), q, moved);
+      EXPECT_EQ(probe.is_hidden(i), side < 0) << "site " << i << ", threshold " << a->weight << (side < 0 ? " - " : " + ")
+                                              << "1e-8";
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+}

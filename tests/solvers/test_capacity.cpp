@@ -69,6 +69,20 @@ void expect_quadratic_tail(const pdm::CapacityResult& r) {
   EXPECT_GT(checked, 0);
 }
 
+/// Every accepted step meets the Kitagawa-Mérigot-Thibert decrease,
+/// ‖V̄ - V‖ <= (1 - t/2) ‖V̄ - V‖ before it, or is a full step that halves the
+/// max relative error, whichever order the line search tried its steps in.
+void expect_damping_rule(const pdm::CapacityResult& r) {
+  ASSERT_EQ(r.residual_history.size(), r.step_history.size() + 1);
+  for (std::size_t k = 0; k < r.step_history.size(); ++k) {
+    const double t = r.step_history[k];
+    EXPECT_TRUE(r.residual_history[k + 1] <= (1 - t / 2) * r.residual_history[k] ||
+                (t == 1 && r.error_history[k + 1] <= r.error_history[k] / 2))
+        << "step " << k << ": t = " << t << ", residual " << r.residual_history[k] << " -> "
+        << r.residual_history[k + 1];
+  }
+}
+
 std::string history(const pdm::CapacityResult& r) {
   std::string s;
   for (double e : r.error_history) s += std::to_string(e) + " ";
@@ -87,6 +101,7 @@ TEST(Capacity, EqualTargets2DFromZeroWeightsQuadratically) {
   EXPECT_NEAR(r.max_relative_error, reported_error(pd, targets, start), 1e-15);
   EXPECT_LE(r.iterations, 8) << history(r);
   expect_quadratic_tail(r);
+  expect_damping_rule(r);
   RecordProperty("newton_iterations", r.iterations);
   RecordProperty("error_history", history(r));
   EXPECT_EQ(r.error_history.size(), std::size_t(r.iterations + 1));
@@ -105,6 +120,7 @@ TEST(Capacity, OneToTenAndOneToHundredTargets) {
     EXPECT_TRUE(r.converged);
     EXPECT_LE(max_relative_error(pd, targets), 1e-10) << "ratio " << ratio;
     expect_quadratic_tail(r);
+    expect_damping_rule(r);
     RecordProperty(ratio == 10 ? "iterations_1_to_10" : "iterations_1_to_100", r.iterations);
     if (ratio == 10) {
       EXPECT_LE(r.iterations, 10) << history(r);
@@ -211,6 +227,7 @@ TEST(Capacity, SurvivesAStartWithHiddenSites) {
   const std::vector<double> targets(400, 1.0 / 400);
   const auto r = pdm::solve_capacities(pd, std::span<const double>(targets));
   EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.zero_weight_restarts, 1);
   EXPECT_LE(max_relative_error(pd, targets), 1e-10);
   for (Index i = 0; i < pd.size(); ++i) EXPECT_FALSE(pd.is_hidden(i));
 }
@@ -228,6 +245,7 @@ TEST(Capacity, WarmStartFromCurrentWeights) {
   const auto warm = pdm::solve_capacities(pd, std::span<const double>(targets));
   EXPECT_LE(max_relative_error(pd, targets), 1e-10);
   EXPECT_LT(warm.iterations, cold.iterations);
+  EXPECT_EQ(warm.zero_weight_restarts, 0);
   EXPECT_LE(warm.iterations, 3);
   // And from zero weights on request.
   pdm::CapacityOptions opt;

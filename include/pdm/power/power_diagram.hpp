@@ -180,6 +180,45 @@ class PowerDiagram {
     if (std::holds_alternative<Polygon2>(domain_) && hidden_[order_[k]]) return;  // outside a non-convex Ω
     rank_polygon(k, poly, labels);
   }
+  /// 2D: where a site at x would appear. For a point x of Ω that is not a
+  /// vertex of the regular triangulation (a hidden site's position), the
+  /// weight above which a site at x has a cell: its lifted point (x, |x|² - w)
+  /// must lie below the lower hull of the lifted points (p, |p|² - w_p), i.e.
+  /// w > Σ_k λ_k (w_k - |p_k - x|²), λ the barycentric coordinates of x in the
+  /// triangle (p_a, p_b, p_c) that contains it. At the threshold + δ the new
+  /// cell is a small triangle around that triangle's power vertex, its sides
+  /// at δ / (2 |x - p_k|) from it. `hint`: a triangle to start the search from
+  /// (the last result's, for a nearby x). Empty when x is outside the
+  /// triangulation or the last update did not keep its adjacency.
+  struct Appearance {
+    Scalar weight = 0;               ///< the threshold
+    Scalar spacing = 0;              ///< mean |x - p_k| over the triangle's corners
+    std::array<Index, 3> corners{};  ///< sites, or ghosts >= size() (extended_point)
+    Index triangle = -1;             ///< a hint for the next call
+  };
+  std::optional<Appearance> appearance(const Point& x, Index hint = -1) const
+    requires(D == 2)
+  {
+    if (cells_.dimension != 2 || cells_.adjacent.empty() || cells_.cells.empty()) return std::nullopt;
+    bool on_edge = false;
+    const Index t = detail::locate(cells_, points_, x, hint >= 0 && hint < Index(cells_.cells.size()) ? hint : 0,
+                                   on_edge);
+    if (t < 0) return std::nullopt;
+    const auto& s = cells_.cells[std::size_t(t)];
+    auto cross = [](const Point& u, const Point& v) { return u[0] * v[1] - u[1] * v[0]; };
+    const Point a = points_[s[0]] - x, b = points_[s[1]] - x, c = points_[s[2]] - x;
+    const Scalar area = cross(b - a, c - a);
+    const std::array<Scalar, 3> lambda{cross(b, c) / area, cross(c, a) / area, cross(a, b) / area};
+    const std::array<Point, 3> corner{a, b, c};
+    Appearance out;
+    out.triangle = t;
+    for (int k = 0; k < 3; ++k) {
+      out.weight += lambda[k] * (point_weights_[s[k]] - corner[k].squaredNorm());
+      out.spacing += corner[k].norm() / 3;
+      out.corners[k] = s[k] < size() ? order_[s[k]] : s[k];
+    }
+    return out;
+  }
   /// The sites in Morton order (a permutation of 0..size()-1): loops over the
   /// cells in this order touch the diagram's memory nearly sequentially.
   std::span<const Index> spatial_order() const { return order_; }

@@ -190,6 +190,33 @@ bool is_embedded(const TriangulationCells<2>& tc, const Points& points) {
   return a == start && edges == next.size() && std::abs(turning - 2 * std::numbers::pi) < 1;
 }
 
+/// The cell of a 2D triangulation that contains p, by a visibility walk from
+/// cell `start`: it crosses an edge that has p strictly on its other side.
+/// -1 when the walk leaves the hull (or does not end). `on_edge`: p lies on an
+/// edge of the cell found.
+template <class Points>
+Index locate(const TriangulationCells<2>& tc, const Points& points, const Vec<2>& p, Index start, bool& on_edge) {
+  const auto orientation = CGAL::Epick().orientation_2_object();
+  auto bare = [&](Index v) { return CGAL::Epick::Point_2(points[v][0], points[v][1]); };
+  const CGAL::Epick::Point_2 x(p[0], p[1]);
+  Index t = start;
+  for (std::size_t steps = 0; t >= 0 && steps <= tc.cells.size(); ++steps) {
+    const auto& s = tc.cells[std::size_t(t)];
+    const std::array<int, 3> r = tc.orientation[std::size_t(t)] > 0 ? std::array<int, 3>{0, 1, 2}
+                                                                    : std::array<int, 3>{0, 2, 1};  // counter-clockwise
+    Index next = t;
+    on_edge = false;
+    for (int k = 0; k < 3 && next == t; ++k) {
+      const auto o = orientation(bare(s[r[k]]), bare(s[r[(k + 1) % 3]]), x);
+      if (o == CGAL::RIGHT_TURN) next = tc.adjacent[std::size_t(t)][r[(k + 2) % 3]];
+      on_edge = on_edge || o == CGAL::COLLINEAR;
+    }
+    if (next == t) return t;
+    t = next;
+  }
+  return -1;
+}
+
 /// 2D: turns `tc` (every finite cell extracted, with adjacency) into the
 /// regular triangulation of the same points under new weights, by the flip
 /// algorithm on the lifted points (x, |x|^2 - w) (Edelsbrunner & Shah,
@@ -380,23 +407,9 @@ bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weig
       }
     for (std::size_t c = 0; t < 0 && c < tc.cells.size(); ++c)
       if (live(Index(c))) t = Index(c);
-    // Visibility walk: cross an edge that has p strictly on its other side.
     bool on_edge = false;
-    for (std::size_t steps = 0;; ++steps) {
-      if (steps > tc.cells.size()) return false;
-      const auto r = ccw_from(t, 0);
-      const auto& s = tc.cells[std::size_t(t)];
-      Index next = t;
-      on_edge = false;
-      for (int k = 0; k < 3 && next == t; ++k) {
-        const auto o = orientation(bare(s[r[k]]), bare(s[r[(k + 1) % 3]]), bare(p));
-        if (o == CGAL::RIGHT_TURN) next = tc.adjacent[std::size_t(t)][r[(k + 2) % 3]];
-        on_edge = on_edge || o == CGAL::COLLINEAR;
-      }
-      if (next < 0) return false;  // outside the hull
-      if (next == t) break;
-      t = next;
-    }
+    t = locate(tc, points, Vec<2>(points[p][0], points[p][1]), t, on_edge);
+    if (t < 0) return false;  // outside the hull
     last = t;
     const auto r = ccw_from(t, 0);
     const std::array<Index, 3> v{tc.cells[std::size_t(t)][r[0]], tc.cells[std::size_t(t)][r[1]],

@@ -70,6 +70,7 @@ struct BlueNoiseResult {
   int capacity_iterations = 0;
   int factorizations = 0;          ///< Cholesky factorizations of the capacity solves
   int cg_iterations = 0;           ///< their conjugate-gradient iterations
+  int capacity_restarts = 0;       ///< capacity solves sent back to zero weights by a cell left empty by a move
   double seconds_capacity = 0;     ///< time in capacity solves (the rest: position steps, regularity)
   SolverTimings timings;           ///< where the solves' time went (capacity solves and position steps)
   std::vector<Index> aliased_per_round;
@@ -115,6 +116,7 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
     result.capacity_iterations += cr.capacity_iterations;
     result.factorizations += cr.factorizations;
     result.cg_iterations += cr.cg_iterations;
+    result.capacity_restarts += cr.capacity_restarts;
     result.seconds_capacity += cr.seconds_capacity;
     result.timings += cr.timings;
     result.converged = cr.converged;
@@ -167,6 +169,7 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   result.capacity_iterations += fr.iterations;
   result.factorizations += fr.factorizations;
   result.cg_iterations += fr.cg_iterations;
+  result.capacity_restarts += fr.zero_weight_restarts;
   result.seconds_capacity += fr.seconds_total;
   result.timings += fr.timings;
   result.max_relative_error = fr.max_relative_error;

@@ -10,12 +10,16 @@
 // (SpdSolver: CHOLMOD, or Eigen's LDLT) or, for large n, by an aggregation
 // multigrid cycle (multigrid.hpp), the
 // additive gauge fixed by pinning one weight per connected component, and the
-// step damped by the rule of Kitagawa, Mérigot & Thibert (JEMS 2019): t = 1,
+// step damped by the rule of Kitagawa, Mérigot & Thibert (JEMS 2019): t
 // halved until every cell keeps a mass >= ε0 = ½ min(min V̄, min V^ρ(w_0)) and
 // ‖V̄ - V^ρ‖ has decreased by the factor (1 - t/2) (or, for t = 1, the max
 // relative error by 2: at the round-off floor of ‖V̄ - V^ρ‖). This converges globally
 // (for a density whose support is connected) and quadratically near the
-// solution.
+// solution. When t = 1 fails, the halving goes on from 4 times the last step
+// taken if that is smaller than ½: far from the solution, where steps of
+// 1/512 follow one another (10^6 cells after a restart from zero weights), the
+// trials in between would fail anyway, and each costs a diagram update and a
+// measure. The accepted steps meet the same conditions.
 //
 // Starting points: the current weights, or zero (options.start_from_zero).
 // A start with hidden sites or empty cells falls back to zero weights; if some
@@ -86,6 +90,7 @@ struct CapacityResult {
   int factorizations = 0;          ///< Cholesky factorizations (the other steps: conjugate gradients)
   int multigrid_setups = 0;        ///< multigrid hierarchies built
   int cg_iterations = 0;           ///< preconditioned conjugate-gradient iterations
+  int zero_weight_restarts = 0;    ///< starts with an empty cell that fell back to zero weights
   double max_relative_error = 0;   ///< max_i |V_i^ρ - V̄_i| / V̄_i at the end, V̄ rescaled to sum to |Ω|^ρ as measured at the start
   std::vector<double> error_history;     ///< max relative error before each step, and at the end
   std::vector<double> residual_history;  ///< ‖V̄ - V^ρ‖₂, same points
@@ -280,6 +285,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     const Scalar residual_tol =
         Scalar(options.residual_tolerance) * std::accumulate(tgt.begin(), tgt.end(), Scalar(0)) / Scalar(n);
     Scalar norm = residual_norm(mm.mass, tgt);
+    Scalar last_step = 1;
     for (;;) {
       const Scalar err = max_error(mm.mass, tgt);
       if (floor == 0) {
@@ -360,7 +366,9 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       detail::parallel_entries(n, [&](Index i) { step[i] = dw[at(i)]; });
       Scalar t = 1;
       bool accepted = false;
-      for (int halving = 0; halving <= options.max_halvings; ++halving, t /= 2) {
+      // after a full step fails, the halving jumps to 4 times the last step
+      auto next_t = [&](Scalar x) { return x == 1 && 4 * last_step < Scalar(0.5) ? 4 * last_step : x / 2; };
+      for (int halving = 0; halving <= options.max_halvings; ++halving, t = next_t(t)) {
         for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * step[i];
         if (!update(w)) continue;
         mm = measure_now();
@@ -385,6 +393,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       }
       ++result.iterations;
       result.step_history.push_back(double(t));
+      last_step = t;
     }
     return Outcome::converged;
   };
@@ -413,6 +422,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     const bool zero = std::all_of(w.begin(), w.end(), [](Scalar x) { return x == 0; });
     if (!zero) {
       std::fill(w.begin(), w.end(), Scalar(0));
+      ++result.zero_weight_restarts;
       if (!update(w)) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
       m = measure_now();
     }
@@ -435,6 +445,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     // ---- continuation on ρ + ερ̄: every cell has mass for ε > 0.
     if (std::any_of(w.begin(), w.end(), [](Scalar x) { return x != 0; }) && min_mass(m.mass) <= 0) {
       std::fill(w.begin(), w.end(), Scalar(0));
+      ++result.zero_weight_restarts;
       if (!update(w)) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
       m = measure_now();
     }

@@ -51,6 +51,7 @@ struct CentroidalResult {
   int capacity_iterations = 0;           ///< Newton steps of all capacity solves
   int factorizations = 0;                ///< their Cholesky factorizations (the rest: conjugate gradients)
   int cg_iterations = 0;                 ///< their conjugate-gradient iterations
+  int capacity_restarts = 0;             ///< solves that began with an empty cell and fell back to zero weights
   std::vector<double> energy_history;    ///< F^ρ before each step, and at the end
   std::vector<double> gradient_history;  ///< ‖∇_q F^ρ‖ / (√n m h), same points
   double seconds_total = 0, seconds_capacity = 0;
@@ -173,6 +174,7 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
       result.capacity_iterations += r.iterations;
       result.factorizations += r.factorizations;
       result.cg_iterations += r.cg_iterations;
+      result.capacity_restarts += r.zero_weight_restarts;
       result.timings += r.timings;
       result.seconds_capacity += cap.lap();
     }
