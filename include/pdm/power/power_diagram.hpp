@@ -191,10 +191,8 @@ class PowerDiagram {
   /// (the last result's, for a nearby x). Empty when x is outside the
   /// triangulation or the last update did not keep its adjacency.
   struct Appearance {
-    Scalar weight = 0;               ///< the threshold
-    Scalar spacing = 0;              ///< mean |x - p_k| over the triangle's corners
-    std::array<Index, 3> corners{};  ///< sites, or ghosts >= size() (extended_point)
-    Index triangle = -1;             ///< a hint for the next call
+    Scalar weight = 0;     ///< the threshold
+    Index triangle = -1;   ///< a hint for the next call
   };
   std::optional<Appearance> appearance(const Point& x, Index hint = -1) const
     requires(D == 2)
@@ -212,11 +210,7 @@ class PowerDiagram {
     const std::array<Point, 3> corner{a, b, c};
     Appearance out;
     out.triangle = t;
-    for (int k = 0; k < 3; ++k) {
-      out.weight += lambda[k] * (point_weights_[s[k]] - corner[k].squaredNorm());
-      out.spacing += corner[k].norm() / 3;
-      out.corners[k] = s[k] < size() ? order_[s[k]] : s[k];
-    }
+    for (int k = 0; k < 3; ++k) out.weight += lambda[k] * (point_weights_[s[k]] - corner[k].squaredNorm());
     return out;
   }
   /// The sites in Morton order (a permutation of 0..size()-1): loops over the
