@@ -13,7 +13,8 @@
 // restarts (capacity solves that a site hidden by the last move sent back to
 // zero weights),
 // cap_s (seconds in capacity solves), update_s, measure_s, linear_s (seconds
-// in diagram updates, density measures, linear algebra). Where the time goes
+// in diagram updates, density measures, linear algebra), predict_s (weights
+// following the moves of the sites). Where the time goes
 // (diagram, clipping, exact integration, linear solves): run under `perf
 // record` (docs/benchmarks.md).
 //
@@ -67,6 +68,7 @@ void report(benchmark::State& state, const pdm::BlueNoiseResult<D>& r) {
   state.counters["update_s"] = r.timings.update;
   state.counters["measure_s"] = r.timings.measure;
   state.counters["linear_s"] = r.timings.assembly + r.timings.preconditioner + r.timings.solve;
+  state.counters["predict_s"] = r.timings.prediction;
 }
 
 void BM_Stipple(benchmark::State& state) {

@@ -378,3 +378,81 @@ TEST(Capacity, ReportsNonConvergenceClearly) {
   EXPECT_FALSE(r.converged);
   EXPECT_NE(r.message.find("1 Newton"), std::string::npos) << r.message;
 }
+
+// weights_following_sites: ½Δ^ρ δw = -D^ρ δq is the derivative of the
+// capacity-constrained weights w(q) (implicit function theorem on
+// V^ρ(q, w) = V̄). Checked against central differences of exact solves at
+// q ± ε δq (from w, targets = the masses at (q, w)), up to the additive gauge;
+// and the masses after a move of ε δq with the predicted weights are off by
+// O(ε²), against O(ε) at fixed weights. The start is a capacity-constrained
+// diagram (equal masses), as between the steps of Algorithm 1.
+template <int D, class Rho>
+void expect_weights_follow_sites(const pdm::AnyDomain<D>& domain, const pdm::PointList<D>& q, const Rho& rho,
+                                 unsigned seed) {
+  const Index n = Index(q.size());
+  pdm::PowerDiagram<D> pd(domain, q);
+  ASSERT_TRUE(pdm::solve_equal_capacities(pd, rho).converged);
+  const std::vector<double> w(pd.weights().begin(), pd.weights().end());
+  const auto m = pdm::measure(pd, rho, pdm::MeasureParts::standard);
+  const std::vector<double> targets(m.mass.begin(), m.mass.end());
+  const double h = std::pow(pd.domain_volume() / double(n), 1.0 / D);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0, 0.1 * h);
+  pdm::PointList<D> dq(q.size());
+  for (auto& d : dq)
+    for (int k = 0; k < D; ++k) d[k] = g(rng);
+  pdm::CapacityState<D> state;
+  const auto dw = pdm::weights_following_sites(pd, m, std::span<const pdm::Vec<D>>(dq), state, 1e-13);
+
+  // w(q) is smooth only between combinatorial changes of the diagram: the 2D
+  // case has a facet collapse between ε = 3e-5 and 1e-4 along δq (central
+  // differences off by 6e-7 at 1e-4, 1.6e-5 at 1e-3). At 1e-5 the difference
+  // is 1e-9, the noise of solves to 1e-13.
+  const double eps = 1e-5;
+  auto moved = [&](double t, bool predicted) {
+    pdm::PointList<D> qt(q);
+    for (Index i = 0; i < n; ++i) qt[i] += t * dq[i];
+    std::vector<double> wt(w);
+    if (predicted)
+      for (Index i = 0; i < n; ++i) wt[i] += t * dw[i];
+    return pdm::PowerDiagram<D>(domain, qt, wt);
+  };
+  auto solved_weights = [&](double t) {
+    auto p = moved(t, false);
+    pdm::CapacityOptions opt;
+    opt.tolerance = 1e-13;
+    const auto r = pdm::solve_capacities(p, std::span<const double>(targets), rho, opt);
+    EXPECT_EQ(r.zero_weight_restarts, 0);
+    return std::vector<double>(p.weights().begin(), p.weights().end());
+  };
+  const auto plus = solved_weights(eps), minus = solved_weights(-eps);
+  Eigen::VectorXd fd(n), predicted(n);
+  for (Index i = 0; i < n; ++i) fd[i] = (plus[i] - minus[i]) / (2 * eps), predicted[i] = dw[i];
+  fd.array() -= fd.mean();
+  predicted.array() -= predicted.mean();
+  ASSERT_GT(predicted.norm(), 0);
+  EXPECT_LE((fd - predicted).norm(), 1e-7 * predicted.norm());
+
+  auto mass_error = [&](bool with_prediction) {
+    const auto p = moved(eps, with_prediction);
+    const auto mm = pdm::measure(p, rho, pdm::MeasureParts::mass);
+    double e = 0;
+    for (Index i = 0; i < n; ++i) e = std::max(e, std::abs(mm.mass[i] - targets[i]) / targets[i]);
+    return e;
+  };
+  const double fixed = mass_error(false), followed = mass_error(true);
+  EXPECT_GT(fixed, 0);
+  EXPECT_LE(followed, 1e-2 * fixed) << "fixed weights: " << fixed << ", predicted: " << followed;
+}
+
+TEST(Capacity, WeightsFollowingSitesAreTheDerivativeOfTheConstrainedWeights) {
+  expect_weights_follow_sites<2>(pdm::Box<2>(), pdm_test::random_sites<2>(300, 41), pdm_test::random_image(16, 43), 44);
+  expect_weights_follow_sites<3>(pdm::PeriodicBox<3>(), pdm_test::random_sites<3>(200, 45, 0, 1, 0), pdm::Uniform{},
+                                 47);
+  // Bad input: a move per site.
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(10, 48));
+  const auto m = pdm::measure(pd, pdm::Uniform{}, pdm::MeasureParts::standard);
+  pdm::CapacityState<2> state;
+  const pdm::PointList<2> three(3, pdm::Vec<2>(0, 0));
+  EXPECT_THROW(pdm::weights_following_sites(pd, m, std::span<const pdm::Vec<2>>(three), state), pdm::invalid_input);
+}

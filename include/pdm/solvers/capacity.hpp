@@ -74,9 +74,10 @@ struct SolverTimings {
   double assembly = 0;       ///< Laplacians and Hessians
   double preconditioner = 0;  ///< Cholesky factorizations and multigrid set-ups
   double solve = 0;           ///< conjugate gradients and triangular solves
+  double prediction = 0;      ///< weights following moved sites (weights_following_sites, in centroidal)
   SolverTimings& operator+=(const SolverTimings& o) {
     update += o.update, measure += o.measure, assembly += o.assembly;
-    preconditioner += o.preconditioner, solve += o.solve;
+    preconditioner += o.preconditioner, solve += o.solve, prediction += o.prediction;
     return *this;
   }
 };
@@ -159,6 +160,126 @@ struct CapacityState {
   /// spatial_rank() when it has one; empty: the cells' indices).
   std::vector<Index> numbering;
 };
+
+namespace detail {
+
+/// The numbering of the unknowns for c (its spatial_rank(), when it has one),
+/// kept in state.numbering; a change drops the preconditioner built for the
+/// old one.
+template <class C, int D, class Scalar>
+std::span<const Index> sync_numbering(const C& c, CapacityState<D, Scalar>& state) {
+  if constexpr (requires { c.spatial_rank(); }) {
+    const auto r = c.spatial_rank();
+    if (!std::equal(r.begin(), r.end(), state.numbering.begin(), state.numbering.end())) {
+      state.numbering.assign(r.begin(), r.end());
+      state.linear.drop_preconditioner();  // built for another numbering
+    }
+  } else if (!state.numbering.empty()) {  // a state used with a diagram before
+    state.numbering.clear();
+    state.linear.drop_preconditioner();
+  }
+  return state.numbering;
+}
+
+/// A system ½Δ^ρ x = rhs in numbered unknowns, made definite: rhs projected
+/// onto the range (zero mean per connected component of the facet graph),
+/// one unknown pinned per component. The work arrays keep their storage from
+/// one system to the next.
+template <class Scalar>
+struct GaugedSystem {
+  SparseMatrix<Scalar> h;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> rhs;
+  std::vector<Index> root, count, pin;
+  std::vector<Scalar> sum, best;
+
+  /// h = ½Δ^ρ of (c, m) in the numbering `number` (empty: the cells').
+  template <class C, int D>
+  void assemble(const C& c, const DensityMeasures<D, Scalar>& m, std::span<const Index> number) {
+    assemble_laplacian(h, c.size(), facet_view(c, m, false), {}, number);
+    h *= Scalar(0.5);
+  }
+  /// Call after filling rhs.
+  void fix_gauge() {
+    const Index n = h.rows();
+    laplacian_components(h, root);
+    // Σ_k rhs_k vanishes only up to the round-off of the measures: projected
+    // onto the range of Δ^ρ, this noise is spread over all cells instead of
+    // landing on the pinned one.
+    sum.assign(n, Scalar(0)), count.assign(n, 0);
+    for (Index k = 0; k < n; ++k) sum[root[k]] += rhs[k], ++count[root[k]];
+    for (Index k = 0; k < n; ++k) rhs[k] -= sum[root[k]] / Scalar(count[root[k]]);
+    pin.assign(n, -1);  // per component root: the unknown with the largest diagonal
+    best.assign(n, Scalar(-1));
+    for (Index k = 0; k < n; ++k) {
+      const Scalar d = h.coeff(k, k);
+      if (d > best[root[k]]) best[root[k]] = d, pin[root[k]] = k;
+    }
+    for (Index k = 0; k < n; ++k) {
+      if (root[k] != k) continue;
+      const Index p = pin[k];
+      if (best[k] > 0) {
+        h.coeffRef(p, p) += best[k];
+      } else {  // an isolated cell: Newton cannot move it
+        h.coeffRef(p, p) = Scalar(1);
+        rhs[p] = 0;
+      }
+    }
+    h.makeCompressed();
+  }
+};
+
+}  // namespace detail
+
+/// The first-order change δw of the weights that keeps every mass V_i^ρ of c
+/// when its sites move by dq: differentiating V^ρ(q, w) = const, with
+/// ∂V^ρ/∂q = D^ρ (2.8, density-weighted) and ∂V^ρ/∂w = ½Δ^ρ (2.21),
+///
+///   ½Δ^ρ δw = -D^ρ δq,
+///
+/// solved to the relative residual `tolerance` by the linear solver of
+/// `state` (the last capacity solve's factor or hierarchy preconditions it).
+/// m: the measures of c, with facet masses and centroids. The additive gauge
+/// is free (zero mean per connected component of the facet graph). Zero when
+/// the system cannot be solved.
+template <Complex C>
+std::vector<typename C::Scalar> weights_following_sites(const C& c,
+                                                        const DensityMeasures<C::dimension, typename C::Scalar>& m,
+                                                        std::span<const Vec<C::dimension, typename C::Scalar>> dq,
+                                                        CapacityState<C::dimension, typename C::Scalar>& state,
+                                                        typename C::Scalar tolerance = 1e-3) {
+  using Scalar = typename C::Scalar;
+  using Point = Vec<C::dimension, Scalar>;
+  const Index n = c.size();
+  if (Index(dq.size()) != n)
+    throw invalid_input("weights_following_sites: " + std::to_string(dq.size()) + " moves for " + std::to_string(n) +
+                        " sites");
+  const auto v = detail::facet_view(c, m, true);
+  // -D^ρ δq, facet by facet: a facet of mass A^ρ and centroid b^ρ passes
+  // (A^ρ / l) ((q_j - b^ρ)·δq_j - (q_i - b^ρ)·δq_i) from cell j to cell i.
+  std::vector<Scalar> change(std::size_t(n), Scalar(0));
+  for (std::size_t k = 0; k < v.facets.size(); ++k) {
+    const auto& f = v.facets[k];
+    const Scalar a = v.area(k);
+    if (a == 0) continue;
+    const Point& b = v.center(k);
+    const Scalar s = a / f.length *
+                     ((Point(c.site(f.j)) + f.shift - b).dot(dq[f.j]) - (Point(c.site(f.i)) - b).dot(dq[f.i]));
+    change[f.i] += s, change[f.j] -= s;
+  }
+  state.linear.set_renumbering(!requires { c.spatial_rank(); });
+  const std::span<const Index> number = detail::sync_numbering(c, state);
+  auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
+  detail::GaugedSystem<Scalar> system;
+  system.assemble(c, m, number);
+  system.rhs.resize(n);
+  for (Index i = 0; i < n; ++i) system.rhs[at(i)] = -change[i];
+  system.fix_gauge();
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> x;
+  std::vector<Scalar> dw(std::size_t(n), Scalar(0));
+  if (!state.linear.solve_near(system.h, system.rhs, x, tolerance)) return dw;
+  for (Index i = 0; i < n; ++i) dw[i] = x[at(i)];
+  return dw;
+}
 
 /// Solves for the weights of `c` that give cell i the mass targets[i] under
 /// `density`; leaves c updated at the solution. Targets must be positive and
@@ -248,10 +369,9 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   const int analyses0 = solver.analyses(), factorizations0 = solver.factorizations(),
             multigrid_setups0 = solver.multigrid_setups(), cg_iterations0 = solver.cg_iterations();
   // The Newton system and its work arrays, their storage reused from step to step.
-  SparseMatrix<Scalar> h;
-  Vector rhs, dw;
-  std::vector<Index> root, count, pin;
-  std::vector<Scalar> sum, best, w0(n), step(n);
+  detail::GaugedSystem<Scalar> system;
+  Vector dw;
+  std::vector<Scalar> w0(n), step(n);
   auto max_error = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {
     Scalar e = 0;
     for (Index i = 0; i < n; ++i) e = std::max(e, std::abs(mass[i] - tgt[i]) / tgt[i]);
@@ -296,53 +416,16 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       if (result.iterations >= options.max_iterations) return Outcome::out_of_iterations;
       // (2.22) ½Δ^ρ δw = V̄ - V^ρ, one weight pinned per component; cell i
       // is unknown at(i) (the complex's spatial numbering, when it has one).
-      watch.lap();
-      if constexpr (requires { c.spatial_rank(); }) {
-        const auto r = c.spatial_rank();
-        if (!std::equal(r.begin(), r.end(), state.numbering.begin(), state.numbering.end())) {
-          state.numbering.assign(r.begin(), r.end());
-          solver.drop_preconditioner();  // built for another numbering
-        }
-      } else if (!state.numbering.empty()) {  // a state used with a diagram before
-        state.numbering.clear();
-        solver.drop_preconditioner();
-      }
-      const std::span<const Index> number = state.numbering;
-      auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
-      detail::assemble_laplacian(h, n, detail::facet_view(c, mm, false), {}, number);
-      h *= Scalar(0.5);
       // Unknown k = at(i) from here on: every loop walks the numbered arrays in
       // order (at 10^6 cells, loops that jump through them cost more than the
       // assembly).
-      detail::laplacian_components(h, root);
-      rhs.resize(n);
-      detail::parallel_entries(n, [&](Index i) { rhs[at(i)] = tgt[i] - mm.mass[i]; });
-      {
-        // Σ_i (V̄_i - V_i) vanishes only up to the round-off of the measures;
-        // project the right-hand side onto the range of Δ^ρ (zero mean per
-        // component) so that this noise is spread over all cells instead of
-        // landing on the pinned one.
-        sum.assign(n, Scalar(0)), count.assign(n, 0);
-        for (Index k = 0; k < n; ++k) sum[root[k]] += rhs[k], ++count[root[k]];
-        for (Index k = 0; k < n; ++k) rhs[k] -= sum[root[k]] / Scalar(count[root[k]]);
-        pin.assign(n, -1);  // per component root: the unknown with the largest diagonal
-        best.assign(n, Scalar(-1));
-        for (Index k = 0; k < n; ++k) {
-          const Scalar d = h.coeff(k, k);
-          if (d > best[root[k]]) best[root[k]] = d, pin[root[k]] = k;
-        }
-        for (Index k = 0; k < n; ++k) {
-          if (root[k] != k) continue;
-          const Index p = pin[k];
-          if (best[k] > 0) {
-            h.coeffRef(p, p) += best[k];
-          } else {  // an isolated cell: Newton cannot move it
-            h.coeffRef(p, p) = Scalar(1);
-            rhs[p] = 0;
-          }
-        }
-        h.makeCompressed();
-      }
+      watch.lap();
+      const std::span<const Index> number = detail::sync_numbering(c, state);
+      auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
+      system.assemble(c, mm, number);
+      system.rhs.resize(n);
+      detail::parallel_entries(n, [&](Index i) { system.rhs[at(i)] = tgt[i] - mm.mass[i]; });
+      system.fix_gauge();
       result.timings.assembly += watch.lap();
       // Nearby systems: CG preconditioned by the last factor, or a new one.
       // Inexact Newton: a relative linear residual of 1% of the capacity
@@ -356,7 +439,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
           std::clamp(Scalar(1e-2) * std::max(tol, residual_tol > 0 ? residual_tol / norm : Scalar(0)), Scalar(1e-10),
                      Scalar(1e-4));
       const Scalar forcing = std::max(final_forcing, std::min(Scalar(1e-4), Scalar(1e-2) * err));
-      const bool solved = solver.solve_near(h, rhs, dw, forcing);
+      const bool solved = solver.solve_near(system.h, system.rhs, dw, forcing);
       watch.lap();
       result.timings.preconditioner += solver.setup_seconds() - setup0;
       result.timings.solve += solver.solve_seconds() - solve0;

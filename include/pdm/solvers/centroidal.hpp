@@ -10,6 +10,10 @@
 //   schedule          Algorithm 1: Lloyd until ‖∇_q F‖ <= lloyd_tolerance, then
 //                     gradient descent
 //
+// With capacities enforced, every move q0 -> q0 + t δq carries the weights
+// along to first order, w0 + t δw with ½Δ^ρ δw = -D^ρ δq
+// (weights_following_sites, capacity.hpp).
+//
 // Stopping: ‖∇_q F^ρ‖ <= gradient_tolerance · √n · m · h, with m = |Ω|^ρ / n
 // the mean capacity and h = (|Ω| / n)^{1/D} the mean spacing; for ρ = 1 in 2D
 // this is exactly Algorithm 1's ‖∇_q F‖ <= 0.1 √(n m³). The normalised value
@@ -43,6 +47,13 @@ struct CentroidalOptions {
   double armijo = 1e-4;   ///< sufficient-decrease constant c1
   int max_halvings = 30;
   CapacityOptions capacity;
+  /// With enforce_capacities: each move of the sites also changes the weights
+  /// by the first-order change that keeps the masses (weights_following_sites),
+  /// so that the next capacity solve starts near its solution. A move at
+  /// fixed weights hides sites, and a solve that starts with a hidden site
+  /// starts over from zero weights (10^5 stipple points: 53 Newton steps and
+  /// 2 restarts with fixed weights, 46 and 1 with this).
+  bool weights_follow_sites = true;
 };
 
 struct CentroidalResult {
@@ -128,12 +139,14 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
     for (Index i = 0; i < n; ++i) q[i] = c.site(i);
     return q;
   };
-  // Builds the diagram at sites q (fixed weights) and, with `remeasure`, its
-  // measures; false if q is not admissible.
-  auto move_to = [&](PointList<D, Scalar> q, bool remeasure = true) {
+  // Builds the diagram at sites q (and weights w, when given; else the
+  // current ones) and, with `remeasure`, its measures; false if q is not
+  // admissible.
+  auto move_to = [&](PointList<D, Scalar> q, bool remeasure = true, const std::vector<Scalar>* w = nullptr) {
     if (!detail::place_sites(c, q)) return false;
     detail::Stopwatch watch;
     try {
+      if (w) c.set_weights(std::span<const Scalar>(*w));
       c.set_sites(std::span<const Point>(q));
       c.update();
     } catch (const invalid_input&) {  // e.g. two sites collapsed onto each other
@@ -196,13 +209,35 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
     }
     if (lloyd_phase && gnorm <= options.lloyd_tolerance) lloyd_phase = false;
     const PointList<D, Scalar> q0 = current_sites();
+    // The weights that go with a move q0 -> q0 + t δq: w0 + t δw.
+    const bool follow = options.enforce_capacities && options.weights_follow_sites;
+    std::vector<Scalar> w0, dw, w;
+    auto prepare_weights = [&](const PointList<D, Scalar>& dq) {
+      if (!follow) return;
+      w0.resize(n);
+      for (Index i = 0; i < n; ++i) w0[i] = Scalar(c.weight(i));
+      detail::Stopwatch watch;
+      dw = weights_following_sites(c, m, std::span<const Point>(dq), capacity);
+      result.timings.prediction += watch.lap();
+    };
+    auto weights_at = [&](Scalar t) -> const std::vector<Scalar>* {
+      if (!follow) return nullptr;
+      w.resize(n);
+      for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * dw[i];
+      return &w;
+    };
     bool moved = false;
     if (options.method == CentroidalMethod::lloyd || lloyd_phase) {
       PointList<D, Scalar> q = q0;
       for (Index i = 0; i < n; ++i)
         if (m.mass[i] > 0) q[i] = m.centroid[i];  // q_i <- b_i^ρ
+      if (follow) {
+        PointList<D, Scalar> dq(n);
+        for (Index i = 0; i < n; ++i) dq[i] = q[i] - q0[i];
+        prepare_weights(dq);
+      }
       // with capacities enforced, the next capacity solve measures the new diagram
-      moved = move_to(q, !options.enforce_capacities);
+      moved = move_to(q, !options.enforce_capacities, weights_at(1));
       measured = !options.enforce_capacities;
     } else {
       // Descent direction: -g, or the (shifted) Newton step (2.25).
@@ -235,11 +270,16 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
         }
       }
       const Scalar slope = g.dot(dir);
+      if (follow) {
+        PointList<D, Scalar> dq(n);
+        for (Index i = 0; i < n; ++i) dq[i] = dir.template segment<D>(i * D);
+        prepare_weights(dq);
+      }
       Scalar t = newton_step ? Scalar(1) : beta;
       for (int halving = 0; halving <= options.max_halvings; ++halving, t /= 2) {
         PointList<D, Scalar> q = q0;
         for (Index i = 0; i < n; ++i) q[i] += t * dir.template segment<D>(i * D);
-        if (!move_to(q)) continue;
+        if (!move_to(q, true, weights_at(t))) continue;
         if (energy() <= f + options.armijo * t * slope) {  // Armijo
           moved = true;
           break;
@@ -248,7 +288,7 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
       if (moved && !newton_step) beta = std::min(2 * t, 2 * beta_lloyd);  // adaptive step, bounded
     }
     if (!moved) {
-      move_to(q0);
+      move_to(q0, true, follow ? &w0 : nullptr);
       result.message = "no admissible step decreases F (normalised gradient " + std::to_string(double(gnorm)) + ")";
       break;
     }
