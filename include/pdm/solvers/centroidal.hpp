@@ -51,8 +51,8 @@ struct CentroidalOptions {
   /// by the first-order change that keeps the masses (weights_following_sites),
   /// so that the next capacity solve starts near its solution. A move at
   /// fixed weights hides sites, and a solve that starts with a hidden site
-  /// starts over from zero weights (10^5 stipple points: 53 Newton steps and
-  /// 2 restarts with fixed weights, 46 and 1 with this).
+  /// starts over from zero weights (stippling 10^5 points: 53 Newton steps
+  /// and 2 restarts with fixed weights, 41 and 1 with this).
   bool weights_follow_sites = true;
 };
 
