@@ -129,21 +129,27 @@ TEST(Centroidal, NewtonWithAnImageDensityAndOnATorus) {
 
 TEST(Centroidal, AlternatingWithCapacitiesGivesCapacityConstrainedCentroidalDiagrams) {
   const auto image = smooth_image(64);
-  pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(150, 14));
-  const auto r = pdm::centroidal(pd, image, algorithm1_options(0.01));
-  EXPECT_TRUE(r.converged) << r.message;
-  EXPECT_GT(r.capacity_iterations, 0);
-  // The timings cover the capacity solves and the position steps, within the total.
-  const auto& t = r.timings;
-  EXPECT_GT(t.update, 0);
-  EXPECT_GT(t.measure, 0);
-  EXPECT_LE(t.update + t.measure + t.assembly + t.preconditioner + t.solve, r.seconds_total);
-  // The capacities were enforced before the last gradient evaluation.
-  const auto m = pdm::measure(pd, image);
-  const double target = image.total_mass() / pd.size();
-  for (Index i = 0; i < pd.size(); ++i) EXPECT_NEAR(m.mass[i], target, 1e-9 * target);
-  const double rms = pdm::sites_gradient(pd, m).norm() / (2 * target * std::sqrt(150.0));
-  EXPECT_LT(rms, 0.01 / std::sqrt(150.0));  // RMS |q_i - b_i^ρ| well below the spacing
+  for (const bool follow : {true, false}) {  // weights moved with the sites, or fixed during moves
+    SCOPED_TRACE(follow ? "weights follow the sites" : "fixed weights during moves");
+    pdm::PowerDiagram<2> pd(pdm::Box<2>(), pdm_test::random_sites<2>(150, 14));
+    pdm::CentroidalOptions opt = algorithm1_options(0.01);
+    opt.weights_follow_sites = follow;
+    const auto r = pdm::centroidal(pd, image, opt);
+    EXPECT_TRUE(r.converged) << r.message;
+    EXPECT_GT(r.capacity_iterations, 0);
+    // The timings cover the capacity solves and the position steps, within the total.
+    const auto& t = r.timings;
+    EXPECT_GT(t.update, 0);
+    EXPECT_GT(t.measure, 0);
+    EXPECT_EQ(t.prediction > 0, follow);
+    EXPECT_LE(t.update + t.measure + t.assembly + t.preconditioner + t.solve + t.prediction, r.seconds_total);
+    // The capacities were enforced before the last gradient evaluation.
+    const auto m = pdm::measure(pd, image);
+    const double target = image.total_mass() / pd.size();
+    for (Index i = 0; i < pd.size(); ++i) EXPECT_NEAR(m.mass[i], target, 1e-9 * target);
+    const double rms = pdm::sites_gradient(pd, m).norm() / (2 * target * std::sqrt(150.0));
+    EXPECT_LT(rms, 0.01 / std::sqrt(150.0));  // RMS |q_i - b_i^ρ| well below the spacing
+  }
 }
 
 TEST(Centroidal, CarriesTheCapacityStateInAndOut) {

@@ -183,8 +183,9 @@ std::span<const Index> sync_numbering(const C& c, CapacityState<D, Scalar>& stat
 
 /// A system ½Δ^ρ x = rhs in numbered unknowns, made definite: rhs projected
 /// onto the range (zero mean per connected component of the facet graph),
-/// one unknown pinned per component. The work arrays keep their storage from
-/// one system to the next.
+/// and one unknown per component pinned to 0 (its diagonal doubled: with a
+/// projected rhs the solution has x = 0 there). The work arrays keep their
+/// storage from one system to the next.
 template <class Scalar>
 struct GaugedSystem {
   SparseMatrix<Scalar> h;
@@ -239,8 +240,8 @@ struct GaugedSystem {
 /// solved to the relative residual `tolerance` by the linear solver of
 /// `state` (the last capacity solve's factor or hierarchy preconditions it).
 /// m: the measures of c, with facet masses and centroids. The additive gauge
-/// is free (zero mean per connected component of the facet graph). Zero when
-/// the system cannot be solved.
+/// (one constant per connected component of the facet graph) is fixed by
+/// δw = 0 at one site per component. Zero when the system cannot be solved.
 template <Complex C>
 std::vector<typename C::Scalar> weights_following_sites(const C& c,
                                                         const DensityMeasures<C::dimension, typename C::Scalar>& m,
