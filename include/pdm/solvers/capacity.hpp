@@ -165,9 +165,11 @@ namespace detail {
 
 /// The numbering of the unknowns for c (its spatial_rank(), when it has one),
 /// kept in state.numbering; a change drops the preconditioner built for the
-/// old one.
+/// old one. A spatial numbering needs no breadth-first renumbering for the
+/// multigrid.
 template <class C, int D, class Scalar>
 std::span<const Index> sync_numbering(const C& c, CapacityState<D, Scalar>& state) {
+  state.linear.set_renumbering(!requires { c.spatial_rank(); });  // no-op when unchanged
   if constexpr (requires { c.spatial_rank(); }) {
     const auto r = c.spatial_rank();
     if (!std::equal(r.begin(), r.end(), state.numbering.begin(), state.numbering.end())) {
@@ -267,7 +269,6 @@ std::vector<typename C::Scalar> weights_following_sites(const C& c,
                      ((Point(c.site(f.j)) + f.shift - b).dot(dq[f.j]) - (Point(c.site(f.i)) - b).dot(dq[f.i]));
     change[f.i] += s, change[f.j] -= s;
   }
-  state.linear.set_renumbering(!requires { c.spatial_rank(); });
   const std::span<const Index> number = detail::sync_numbering(c, state);
   auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
   detail::GaugedSystem<Scalar> system;
@@ -360,8 +361,6 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   };
 
   SpdSolver<Scalar>& solver = state.linear;
-  // A spatial numbering needs no breadth-first renumbering for the multigrid.
-  solver.set_renumbering(!requires { c.spatial_rank(); });
   using LinearSolver = CapacityOptions::LinearSolver;
   solver.set_preconditioner(options.linear_solver == LinearSolver::multigrid ||
                                     (options.linear_solver == LinearSolver::automatic && n >= options.multigrid_threshold)

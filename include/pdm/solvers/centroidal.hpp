@@ -213,7 +213,6 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
     const bool follow = options.enforce_capacities && options.weights_follow_sites;
     std::vector<Scalar> w0, dw, w;
     auto prepare_weights = [&](const PointList<D, Scalar>& dq) {
-      if (!follow) return;
       w0.resize(n);
       for (Index i = 0; i < n; ++i) w0[i] = Scalar(c.weight(i));
       detail::Stopwatch watch;
