@@ -11,7 +11,9 @@
 // iterations), err (final max relative capacity error), factor and cg (the
 // capacity solves' Cholesky factorizations and conjugate-gradient iterations),
 // restarts (capacity solves that a site hidden by the last move sent back to
-// zero weights),
+// zero weights), hidden_trials (capacity line-search trials rejected without
+// measuring: a site lost its cell), shortened (moves halved because they hid
+// a few sites),
 // cap_s (seconds in capacity solves), update_s, measure_s, linear_s (seconds
 // in diagram updates, density measures, linear algebra), predict_s (weights
 // following the moves of the sites). Where the time goes
@@ -64,6 +66,8 @@ void report(benchmark::State& state, const pdm::BlueNoiseResult<D>& r) {
   state.counters["factor"] = r.factorizations;
   state.counters["cg"] = r.cg_iterations;
   state.counters["restarts"] = r.capacity_restarts;
+  state.counters["hidden_trials"] = r.capacity_trials_with_hidden_sites;
+  state.counters["shortened"] = r.shortened_moves;
   state.counters["cap_s"] = r.seconds_capacity;
   state.counters["update_s"] = r.timings.update;
   state.counters["measure_s"] = r.timings.measure;

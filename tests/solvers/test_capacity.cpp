@@ -122,6 +122,12 @@ TEST(Capacity, OneToTenAndOneToHundredTargets) {
     expect_quadratic_tail(r);
     expect_damping_rule(r);
     RecordProperty(ratio == 10 ? "iterations_1_to_10" : "iterations_1_to_100", r.iterations);
+    // Trials rejected because a site lost its cell are a subset of the
+    // rejected trials; at 1:100 the line search meets some.
+    EXPECT_LE(r.trials_with_hidden_sites, r.diagram_updates - r.iterations);
+    if (ratio == 100) {
+      EXPECT_GT(r.trials_with_hidden_sites, 0) << history(r);
+    }
     if (ratio == 10) {
       EXPECT_LE(r.iterations, 10) << history(r);
     }

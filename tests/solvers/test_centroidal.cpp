@@ -6,6 +6,7 @@
 
 #include "pdm/density/image.hpp"
 #include "pdm/power/power_diagram.hpp"
+#include "pdm/sampling/initial_points.hpp"
 #include "pdm/solvers/centroidal.hpp"
 #include "support/solvers_fixtures.hpp"
 
@@ -149,6 +150,41 @@ TEST(Centroidal, AlternatingWithCapacitiesGivesCapacityConstrainedCentroidalDiag
     for (Index i = 0; i < pd.size(); ++i) EXPECT_NEAR(m.mass[i], target, 1e-9 * target);
     const double rms = pdm::sites_gradient(pd, m).norm() / (2 * target * std::sqrt(150.0));
     EXPECT_LT(rms, 0.01 / std::sqrt(150.0));  // RMS |q_i - b_i^ρ| well below the spacing
+  }
+}
+
+/// A move that hides sites sends the next capacity solve back to zero
+/// weights, unless it is shortened (CentroidalOptions::shorten_moves_hiding):
+/// with every such move halved, no solve restarts.
+TEST(Centroidal, MovesThatHideSitesAreShortened) {
+  constexpr int size = 64, n = 500;
+  std::vector<double> v(std::size_t(size) * size);  // a dark blob, white margins floored at 1e-4
+  for (int r = 0; r < size; ++r)
+    for (int c = 0; c < size; ++c) {
+      const double x = (c + 0.5) / size, y = (r + 0.5) / size;
+      const bool margin = x < 0.1 || x > 0.9 || y < 0.1;
+      v[std::size_t(r) * size + c] = margin ? 1e-4 : 0.2 + 0.8 * std::exp(-((x - 0.5) * (x - 0.5) + (y - 0.45) * (y - 0.45)) / 0.02);
+    }
+  const pdm::ImageDensity image(size, size, std::move(v), P2(0, 0), P2(1, 1));
+  const pdm::AnyDomain<2> domain = pdm::Box<2>();
+  const auto sites = pdm::initial_points<2>(domain, image, n, 7);
+  for (const double shorten : {0.0, 1.0}) {
+    SCOPED_TRACE("shorten_moves_hiding = " + std::to_string(shorten));
+    pdm::PowerDiagram<2> pd(pdm::Box<2>(), sites);
+    pdm::CentroidalOptions opt = algorithm1_options(0.1);
+    opt.shorten_moves_hiding = shorten;
+    const auto r = pdm::centroidal(pd, image, opt);
+    ASSERT_TRUE(r.converged) << r.message;
+    if (shorten == 0) {
+      EXPECT_EQ(r.shortened_moves, 0);
+      EXPECT_GE(r.capacity_restarts, 1) << "the case must have a move that hides sites";
+    } else {
+      EXPECT_GE(r.shortened_moves, 1);
+      EXPECT_EQ(r.capacity_restarts, 0);
+    }
+    const auto m = pdm::measure(pd, image);
+    const double target = image.total_mass() / n;
+    for (Index i = 0; i < n; ++i) EXPECT_NEAR(m.mass[i], target, 1e-9 * target);
   }
 }
 

@@ -71,6 +71,8 @@ struct BlueNoiseResult {
   int factorizations = 0;          ///< Cholesky factorizations of the capacity solves
   int cg_iterations = 0;           ///< their conjugate-gradient iterations
   int capacity_restarts = 0;       ///< capacity solves sent back to zero weights by a cell left empty by a move
+  int capacity_trials_with_hidden_sites = 0;  ///< their line-search trials rejected unmeasured (a site lost its cell)
+  int shortened_moves = 0;         ///< moves of the sites halved because they hid a few sites
   double seconds_capacity = 0;     ///< time in capacity solves (the rest: position steps, regularity)
   SolverTimings timings;           ///< where the solves' time went (capacity solves and position steps)
   std::vector<Index> aliased_per_round;
@@ -117,6 +119,8 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
     result.factorizations += cr.factorizations;
     result.cg_iterations += cr.cg_iterations;
     result.capacity_restarts += cr.capacity_restarts;
+    result.capacity_trials_with_hidden_sites += cr.capacity_trials_with_hidden_sites;
+    result.shortened_moves += cr.shortened_moves;
     result.seconds_capacity += cr.seconds_capacity;
     result.timings += cr.timings;
     result.converged = cr.converged;
@@ -170,6 +174,7 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   result.factorizations += fr.factorizations;
   result.cg_iterations += fr.cg_iterations;
   result.capacity_restarts += fr.zero_weight_restarts;
+  result.capacity_trials_with_hidden_sites += fr.trials_with_hidden_sites;
   result.seconds_capacity += fr.seconds_total;
   result.timings += fr.timings;
   result.max_relative_error = fr.max_relative_error;

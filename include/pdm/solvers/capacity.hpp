@@ -92,6 +92,7 @@ struct CapacityResult {
   int multigrid_setups = 0;        ///< multigrid hierarchies built
   int cg_iterations = 0;           ///< preconditioned conjugate-gradient iterations
   int zero_weight_restarts = 0;    ///< starts with an empty cell that fell back to zero weights
+  int trials_with_hidden_sites = 0;  ///< line-search trials rejected unmeasured: a site lost its cell
   double max_relative_error = 0;   ///< max_i |V_i^ρ - V̄_i| / V̄_i at the end, V̄ rescaled to sum to |Ω|^ρ as measured at the start
   std::vector<double> error_history;     ///< max relative error before each step, and at the end
   std::vector<double> residual_history;  ///< ‖V̄ - V^ρ‖₂, same points
@@ -383,6 +384,11 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     return std::sqrt(s);
   };
   auto min_mass = [&](const std::vector<Scalar>& mass) { return *std::min_element(mass.begin(), mass.end()); };
+  auto some_site_hidden = [&]() {
+    for (Index i = 0; i < n; ++i)
+      if (c.is_hidden(i)) return true;
+    return false;
+  };
 
   // Measures of ρ + floor (floor = ερ̄), in place.
   auto add_floor = [&](DensityMeasures<C::dimension, Scalar>& mm, Scalar floor) {
@@ -454,6 +460,12 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       for (int halving = 0; halving <= options.max_halvings; ++halving, t = next_t(t)) {
         for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * step[i];
         if (!update(w)) continue;
+        // A hidden site has mass 0 < eps0: the trial fails whatever the
+        // measures say, so it is rejected before measuring them.
+        if (some_site_hidden()) {
+          ++result.trials_with_hidden_sites;
+          continue;
+        }
         mm = measure_now();
         add_floor(mm, floor);
         const Scalar trial = residual_norm(mm.mass, tgt);

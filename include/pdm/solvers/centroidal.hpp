@@ -54,6 +54,17 @@ struct CentroidalOptions {
   /// starts over from zero weights (stippling 10^5 points: 53 Newton steps
   /// and 2 restarts with fixed weights, 41 and 1 with this).
   bool weights_follow_sites = true;
+  /// With enforce_capacities: a move (a Lloyd step or a gradient trial) that
+  /// leaves at least one and at most shorten_moves_hiding · n sites without a
+  /// cell is halved until it leaves none. A few hidden sites mean that the
+  /// prediction failed at a few cells (at density jumps), and each would
+  /// send the next capacity solve back to zero weights: about 15 Newton steps
+  /// at 10^6 stippled points. A move that hides more is too large for the
+  /// prediction (the first ones from random points hide ~9% of the sites);
+  /// it is taken whole. Stippling 10^6 points: 152 -> 136 Newton steps, 4 ->
+  /// 1 restarts; halving every move that hides sites (1 here) gives 130 and 0
+  /// there but 50 instead of 41 at 10^5 (docs/benchmarks.md, session 12).
+  double shorten_moves_hiding = 1e-3;
 };
 
 struct CentroidalResult {
@@ -63,6 +74,8 @@ struct CentroidalResult {
   int factorizations = 0;                ///< their Cholesky factorizations (the rest: conjugate gradients)
   int cg_iterations = 0;                 ///< their conjugate-gradient iterations
   int capacity_restarts = 0;             ///< solves that began with an empty cell and fell back to zero weights
+  int shortened_moves = 0;               ///< moves halved because they hid a few sites (shorten_moves_hiding)
+  int capacity_trials_with_hidden_sites = 0;  ///< their line-search trials rejected unmeasured (a site lost its cell)
   std::vector<double> energy_history;    ///< F^ρ before each step, and at the end
   std::vector<double> gradient_history;  ///< ‖∇_q F^ρ‖ / (√n m h), same points
   double seconds_total = 0, seconds_capacity = 0;
@@ -162,6 +175,13 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
     return true;
   };
   auto energy = [&]() { return capacity_energy(c, m, tspan); };
+  // Whether the last move left a few sites without a cell (and should be shortened).
+  auto hides_few_sites = [&]() {
+    if (!options.enforce_capacities) return false;
+    Index hidden = 0;
+    for (Index i = 0; i < n; ++i) hidden += c.is_hidden(i);
+    return hidden > 0 && double(hidden) <= options.shorten_moves_hiding * double(n);
+  };
 
   // Gradient step: β = 1/(2 m) is Lloyd's step for a mean cell. Armijo tests F
   // at fixed weights only, so an unbounded step would let a descent step wreck
@@ -188,6 +208,7 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
       result.factorizations += r.factorizations;
       result.cg_iterations += r.cg_iterations;
       result.capacity_restarts += r.zero_weight_restarts;
+      result.capacity_trials_with_hidden_sites += r.trials_with_hidden_sites;
       result.timings += r.timings;
       result.seconds_capacity += cap.lap();
     }
@@ -235,8 +256,17 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
         for (Index i = 0; i < n; ++i) dq[i] = q[i] - q0[i];
         prepare_weights(dq);
       }
-      // with capacities enforced, the next capacity solve measures the new diagram
-      moved = move_to(q, !options.enforce_capacities, weights_at(1));
+      // with capacities enforced, the next capacity solve measures the new
+      // diagram; q0 + t (q - q0) with t = 1, 1/2, ... while it hides a few sites
+      Scalar t = 1;
+      for (int halving = 0; halving <= options.max_halvings; ++halving, t /= 2) {
+        PointList<D, Scalar> qt = q;
+        if (t != 1)
+          for (Index i = 0; i < n; ++i) qt[i] = q0[i] + t * (q[i] - q0[i]);
+        moved = move_to(qt, !options.enforce_capacities, weights_at(t));
+        if (moved && !hides_few_sites()) break;
+        result.shortened_moves += moved;
+      }
       measured = !options.enforce_capacities;
     } else {
       // Descent direction: -g, or the (shifted) Newton step (2.25).
@@ -279,6 +309,10 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
         PointList<D, Scalar> q = q0;
         for (Index i = 0; i < n; ++i) q[i] += t * dir.template segment<D>(i * D);
         if (!move_to(q, true, weights_at(t))) continue;
+        if (hides_few_sites()) {
+          ++result.shortened_moves;
+          continue;
+        }
         if (energy() <= f + options.armijo * t * slope) {  // Armijo
           moved = true;
           break;
