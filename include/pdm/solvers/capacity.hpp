@@ -164,6 +164,14 @@ struct CapacityState {
 
 namespace detail {
 
+/// How many sites of c have no cell.
+template <Complex C>
+Index hidden_site_count(const C& c) {
+  Index hidden = 0;
+  for (Index i = 0; i < c.size(); ++i) hidden += c.is_hidden(i);
+  return hidden;
+}
+
 /// The numbering of the unknowns for c (its spatial_rank(), when it has one),
 /// kept in state.numbering; a change drops the preconditioner built for the
 /// old one. A spatial numbering needs no breadth-first renumbering for the
@@ -384,11 +392,6 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     return std::sqrt(s);
   };
   auto min_mass = [&](const std::vector<Scalar>& mass) { return *std::min_element(mass.begin(), mass.end()); };
-  auto some_site_hidden = [&]() {
-    for (Index i = 0; i < n; ++i)
-      if (c.is_hidden(i)) return true;
-    return false;
-  };
 
   // Measures of ρ + floor (floor = ερ̄), in place.
   auto add_floor = [&](DensityMeasures<C::dimension, Scalar>& mm, Scalar floor) {
@@ -462,7 +465,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
         if (!update(w)) continue;
         // A hidden site has mass 0 < eps0: the trial fails whatever the
         // measures say, so it is rejected before measuring them.
-        if (some_site_hidden()) {
+        if (detail::hidden_site_count(c) > 0) {
           ++result.trials_with_hidden_sites;
           continue;
         }

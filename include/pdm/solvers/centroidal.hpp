@@ -178,8 +178,7 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
   // Whether the last move left a few sites without a cell (and should be shortened).
   auto hides_few_sites = [&]() {
     if (!options.enforce_capacities) return false;
-    Index hidden = 0;
-    for (Index i = 0; i < n; ++i) hidden += c.is_hidden(i);
+    const Index hidden = detail::hidden_site_count(c);
     return hidden > 0 && double(hidden) <= options.shorten_moves_hiding * double(n);
   };
 
