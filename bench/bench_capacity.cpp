@@ -99,6 +99,7 @@ void run(benchmark::State& state, bool ratio_targets, const Rho& rho,
   state.counters["analyses"] = r.symbolic_analyses;
   state.counters["factorizations"] = r.factorizations;
   state.counters["mg_setups"] = r.multigrid_setups;
+  state.counters["mg_refreshes"] = r.multigrid_refreshes;
   state.counters["cg"] = r.cg_iterations;
 }
 

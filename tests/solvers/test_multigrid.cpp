@@ -6,6 +6,9 @@
 // computations (Galerkin product against Eigen's, P 1 = 1, the renumbering
 // against a dense permutation); the V-cycle is symmetric positive definite;
 // results do not depend on the thread count; bad matrices fall back or throw.
+// Padded columns give the matrix's products bit for bit; a refreshed
+// hierarchy has the Galerkin operators of its new matrix, and solve_near
+// refreshes an old one that no longer preconditions well.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -196,6 +199,112 @@ TEST(Multigrid, ReusesTheHierarchyForNearbySystems) {
   ASSERT_TRUE(solver.solve_near(h1, b, x, 1e-10));
   EXPECT_EQ(solver.multigrid_setups(), 1) << "the old hierarchy still preconditions well";
   EXPECT_LE(relative_residual(h1, x, b), 1e-10);
+}
+
+TEST(Multigrid, PaddedColumnsGiveTheProductsOfTheMatrixBitForBit) {
+  const Matrix h = newton_matrix<2>(3000, 81);
+  const Vector v = zero_mean_rhs(h.rows(), 82);
+  pdm::detail::PaddedColumns<double, 8> padded;
+  padded.assign(Matrix(h.topRows(2000)));  // not square: 2000 x 3000, columns of 0-9 entries
+  const Matrix top = h.topRows(2000);
+  ASSERT_EQ(padded.cols(), top.cols());
+  const Vector u = v.head(2000);
+  for (pdm::Index j = 0; j < top.cols(); ++j) {
+    const auto length = padded.outer[j + 1] - padded.outer[j];
+    ASSERT_EQ(length % 8, 0);
+    ASSERT_GE(length, top.col(j).nonZeros());
+    ASSERT_LT(length, top.col(j).nonZeros() + 8);
+    double plain = 0;  // the column's own entries, in storage order
+    for (Matrix::InnerIterator it(top, j); it; ++it) plain += it.value() * u[it.index()];
+    ASSERT_EQ(padded.dot(j, u), plain) << "column " << j;
+  }
+  // y = h v and v · y through the padded operator, against Eigen's product.
+  pdm::detail::PaddedOperator<double> a;
+  a.assign(h);
+  Vector y;
+  const double vy = pdm::detail::symmetric_times_dot(a, v, y);
+  EXPECT_LE((y - h * v).norm(), 1e-14 * (h * v).norm());
+  EXPECT_NEAR(vy, v.dot(h * v), 1e-12 * std::abs(v.dot(h * v)));
+}
+
+TEST(Multigrid, RefreshedHierarchyHasTheGalerkinOperatorsOfTheNewMatrix) {
+  const Matrix h0 = newton_matrix<2>(6000, 91);
+  // The same sites with weights 10% larger: 23 more hidden cells (172), as
+  // after a Newton step that hides a few sites. The old operators then need
+  // 4 times the iterations of a fresh hierarchy (116 against 26).
+  const Matrix h1 = newton_matrix<2>(6000, 91, 1.1);
+  const Vector b = zero_mean_rhs(h0.rows(), 92);
+  pdm::AggregationMultigrid<double> mg;
+  mg.setup(h0);
+  ASSERT_GE(mg.levels(), 3);
+  std::vector<Matrix> prolongations;
+  for (int l = 0; l + 1 < mg.levels(); ++l) prolongations.push_back(mg.prolongation(l));
+  mg.refresh(h1);
+  EXPECT_EQ((Matrix(mg.level_matrix(0) - h1)).norm(), 0);
+  for (int l = 0; l + 1 < mg.levels(); ++l) {
+    const Matrix& p = mg.prolongation(l);
+    EXPECT_EQ((Matrix(p - prolongations[std::size_t(l)])).norm(), 0) << "level " << l << ": prolongation kept";
+    const Matrix eigen = Matrix(p.transpose()) * mg.level_matrix(l) * p;
+    EXPECT_LE((Eigen::MatrixXd(eigen) - Eigen::MatrixXd(mg.level_matrix(l + 1))).norm(),
+              1e-13 * Eigen::MatrixXd(eigen).norm())
+        << "level " << l;
+  }
+  // Still symmetric positive definite; on h1 it preconditions CG in less
+  // than half the iterations of the old operators and at most 1.5 times
+  // those of a fresh hierarchy (33 against 116 and 26).
+  Vector u = zero_mean_rhs(h1.rows(), 93), v = zero_mean_rhs(h1.rows(), 94), mu, mv;
+  mg.apply(u, mu), mg.apply(v, mv);
+  EXPECT_NEAR(u.dot(mv), v.dot(mu), 1e-12 * u.norm() * mv.norm());
+  EXPECT_GT(u.dot(mu), 0);
+  auto cg_iterations = [&](pdm::AggregationMultigrid<double>& m) {
+    Vector x = Vector::Zero(h1.rows()), r = b, z, p;
+    m.apply(r, z);
+    p = z;
+    double rz = r.dot(z);
+    for (int k = 1; k <= 500; ++k) {
+      const Vector ap = h1 * p;
+      const double alpha = rz / p.dot(ap);
+      x += alpha * p, r -= alpha * ap;
+      if (r.norm() <= 1e-10 * b.norm()) return k;
+      m.apply(r, z);
+      const double next = r.dot(z);
+      p = z + (next / rz) * p, rz = next;
+    }
+    return 501;
+  };
+  pdm::AggregationMultigrid<double> stale, fresh;
+  stale.setup(h0), fresh.setup(h1);
+  const int refreshed_its = cg_iterations(mg), stale_its = cg_iterations(stale), fresh_its = cg_iterations(fresh);
+  std::cout << "[ multigrid ] CG iterations on h1: fresh " << fresh_its << ", refreshed " << refreshed_its
+            << ", old operators " << stale_its << "\n";
+  EXPECT_LT(2 * refreshed_its, stale_its);
+  EXPECT_LE(2 * refreshed_its, 3 * fresh_its);
+  EXPECT_THROW(mg.refresh(Matrix(h1.topLeftCorner(100, 100))), std::invalid_argument);
+  EXPECT_EQ(mg.size(), h1.rows()) << "a matrix of another size leaves the hierarchy as it was";
+  Matrix bad = h1;
+  bad.coeffRef(5, 5) = -1;
+  EXPECT_THROW(mg.refresh(bad), std::invalid_argument);
+  EXPECT_TRUE(mg.empty()) << "a failed refresh leaves no hierarchy";
+}
+
+TEST(Multigrid, SolveNearRefreshesAnOldHierarchyThatNoLongerFits) {
+  const Matrix h0 = newton_matrix<2>(20000, 101);
+  const Matrix h1 = newton_matrix<2>(20000, 101, 1.1);  // 10% larger weights: more hidden cells
+  const Vector b = zero_mean_rhs(h0.rows(), 102);
+  auto solve = [&](int threads) {
+    tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+    pdm::SpdSolver<double> solver(pdm::Preconditioner::multigrid);
+    Vector x;
+    EXPECT_TRUE(solver.solve_near(h0, b, x, 1e-10));
+    EXPECT_TRUE(solver.solve_near(h1, b, x, 1e-10));
+    EXPECT_EQ(solver.multigrid_setups(), 1);
+    EXPECT_EQ(solver.multigrid_refreshes(), 1) << "the old operators no longer fit: refreshed, not rebuilt";
+    EXPECT_EQ(solver.factorizations(), 0);
+    EXPECT_LE(relative_residual(h1, x, b), 1e-10) << "relative to b, after the warm restart";
+    return x;
+  };
+  const Vector one = solve(1), two = solve(2);
+  for (pdm::Index i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "entry " << i;
 }
 
 TEST(Multigrid, NonMMatricesFallBackToCholeskyAndBadDiagonalsThrow) {

@@ -90,6 +90,7 @@ struct CapacityResult {
   int symbolic_analyses = 0;       ///< sparsity-pattern analyses by the linear solver
   int factorizations = 0;          ///< Cholesky factorizations (the other steps: conjugate gradients)
   int multigrid_setups = 0;        ///< multigrid hierarchies built
+  int multigrid_refreshes = 0;     ///< hierarchies refreshed for a later Newton matrix (AggregationMultigrid::refresh)
   int cg_iterations = 0;           ///< preconditioned conjugate-gradient iterations
   int zero_weight_restarts = 0;    ///< starts with an empty cell that fell back to zero weights
   int trials_with_hidden_sites = 0;  ///< line-search trials rejected unmeasured: a site lost its cell
@@ -376,7 +377,8 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
                                 ? Preconditioner::multigrid
                                 : Preconditioner::cholesky);
   const int analyses0 = solver.analyses(), factorizations0 = solver.factorizations(),
-            multigrid_setups0 = solver.multigrid_setups(), cg_iterations0 = solver.cg_iterations();
+            multigrid_setups0 = solver.multigrid_setups(), multigrid_refreshes0 = solver.multigrid_refreshes(),
+            cg_iterations0 = solver.cg_iterations();
   // The Newton system and its work arrays, their storage reused from step to step.
   detail::GaugedSystem<Scalar> system;
   Vector dw;
@@ -504,6 +506,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     result.symbolic_analyses = solver.analyses() - analyses0;
     result.factorizations = solver.factorizations() - factorizations0;
     result.multigrid_setups = solver.multigrid_setups() - multigrid_setups0;
+    result.multigrid_refreshes = solver.multigrid_refreshes() - multigrid_refreshes0;
     result.cg_iterations = solver.cg_iterations() - cg_iterations0;
     result.message = std::move(message);
     if (!ok) {

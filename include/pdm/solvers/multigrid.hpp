@@ -30,7 +30,13 @@
 //   cycle        V(ν, ν) with damped Jacobi (weight 4 / (3 λ)) before and
 //                after the coarse correction: symmetric and positive
 //                definite, so usable by CG; λ >= ρ(D^-1 A) (Gershgorin, or
-//                1.1 times a power-iteration estimate when that is smaller).
+//                1.1 times a power-iteration estimate when that is smaller);
+//   refresh      for a nearby matrix of the same size (the next Newton
+//                system), the Galerkin operators, diagonals and coarsest
+//                factor are recomputed with the old prolongators: a third of
+//                a set-up's cost, and nearly a fresh hierarchy's convergence
+//                (at 10^6 cells, 10-14 CG iterations to 1e-4 against 16-26
+//                with the old operators).
 //
 // Matrix-vector products and smoothing sweeps run in parallel over rows with
 // TBB; every entry is computed by one task in a fixed order, so results do
@@ -39,6 +45,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -49,6 +56,7 @@
 #include <utility>
 #include <vector>
 
+#include "pdm/core/large_vector.hpp"
 #include "pdm/core/types.hpp"
 
 namespace pdm {
@@ -91,53 +99,110 @@ Matrix by_columns(Index rows, Index cols, Column&& column) {
   return m;
 }
 
-/// P^T A P for a symmetric a, p and pt = p^T: column J is
-/// Σ_{i in column J of p} p_iJ Σ_{k in column i of a} a_ki (column k of pt),
-/// accumulated in that order.
+/// P^T A P for a symmetric a, p and pt = p^T, column by column in two
+/// stages: column J of A P, Σ_{i in column J of p} p_iJ (column i of a), then
+/// Σ_k (A P)_kJ (column k of pt), each accumulated in that order (half the
+/// operations of expanding the triple sum at once).
 template <class Matrix>
 Matrix galerkin_product(const Matrix& a, const Matrix& p, const Matrix& pt) {
   using Scalar = typename Matrix::Scalar;
   using StorageIndex = typename Matrix::StorageIndex;
-  const Index nc = p.cols();
-  struct Scratch {  // per thread, all zero between columns
+  const Index n = a.rows(), nc = p.cols();
+  struct Accumulator {  // a sparse vector on a dense scratch, all zero between uses
     std::vector<Scalar> sum;
     std::vector<char> touched;
     std::vector<StorageIndex> rows;
+    void add(StorageIndex i, Scalar v) {
+      if (!touched[i]) touched[i] = 1, rows.push_back(i);
+      sum[i] += v;
+    }
+    void clear() {
+      for (StorageIndex i : rows) sum[i] = 0, touched[i] = 0;
+      rows.clear();
+    }
+  };
+  struct Scratch {
+    Accumulator fine, coarse;  // column J of A P (n rows), of P^T A P (nc rows)
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
   return by_columns<Matrix>(nc, nc, [&](Index J, std::vector<std::pair<StorageIndex, Scalar>>& out) {
-    auto& [sum, touched, rows] = scratch.local();
-    sum.resize(std::size_t(nc), Scalar(0)), touched.resize(std::size_t(nc), 0);
-    rows.clear();
+    auto& [fine, coarse] = scratch.local();
+    fine.sum.resize(std::size_t(n), Scalar(0)), fine.touched.resize(std::size_t(n), 0);
+    coarse.sum.resize(std::size_t(nc), Scalar(0)), coarse.touched.resize(std::size_t(nc), 0);
     for (typename Matrix::InnerIterator ip(p, J); ip; ++ip)
-      for (typename Matrix::InnerIterator ia(a, ip.index()); ia; ++ia) {
-        const Scalar w = ip.value() * ia.value();
-        for (typename Matrix::InnerIterator it(pt, ia.index()); it; ++it) {
-          const StorageIndex I = StorageIndex(it.index());
-          if (!touched[I]) touched[I] = 1, rows.push_back(I);
-          sum[I] += w * it.value();
-        }
-      }
-    std::sort(rows.begin(), rows.end());
-    for (StorageIndex I : rows) out.emplace_back(I, sum[I]), sum[I] = 0, touched[I] = 0;
+      for (typename Matrix::InnerIterator ia(a, ip.index()); ia; ++ia)
+        fine.add(StorageIndex(ia.index()), ip.value() * ia.value());
+    for (StorageIndex k : fine.rows)
+      for (typename Matrix::InnerIterator it(pt, k); it; ++it) coarse.add(StorageIndex(it.index()), fine.sum[k] * it.value());
+    std::sort(coarse.rows.begin(), coarse.rows.end());
+    for (StorageIndex I : coarse.rows) out.emplace_back(I, coarse.sum[I]);
+    fine.clear(), coarse.clear();
   });
 }
 
-/// Column j of m (row j of m^T) times v, in storage order.
-template <class Matrix, class Vector>
-typename Matrix::Scalar column_dot(const Matrix& m, Index j, const Vector& v) {
-  typename Matrix::Scalar s = 0;
-  for (typename Matrix::InnerIterator it(m, j); it; ++it) s += it.value() * v[it.index()];
-  return s;
-}
+/// The columns of a compressed sparse matrix, each padded with zero entries
+/// to a multiple of W, for the products of conjugate gradients and of the
+/// V-cycle: the loop over a column then runs in unrolled blocks of W with a
+/// trip count that is nearly always the same. On the Laplacians of 2D
+/// diagrams (columns of 5-9 entries) the exit of the plain loop is
+/// mispredicted at nearly every column, and the padded product is 1.5 times
+/// faster at 10^6 cells (docs/benchmarks.md, session 13). The products are
+/// those of the unpadded columns bit for bit (a padding entry adds 0 · v_j,
+/// j an index of the same column), in the same order.
+template <class Scalar, int W>
+struct PaddedColumns {
+  using StorageIndex = int;
+  Index rows = 0;
+  LargeVector<StorageIndex> outer, index;
+  LargeVector<Scalar> value;
 
-/// y = a v for a symmetric a (compressed, both triangles): y_i = (column i) · v,
+  template <class Matrix>
+  void assign(const Matrix& m) {  // m compressed; keeps this storage when it is large enough
+    const Index cols = m.outerSize();
+    rows = m.innerSize();
+    outer.resize(std::size_t(cols + 1));
+    outer[0] = 0;
+    for (Index j = 0; j < cols; ++j) {
+      const auto count = m.outerIndexPtr()[j + 1] - m.outerIndexPtr()[j];
+      outer[j + 1] = outer[j] + StorageIndex((count + W - 1) / W * W);
+    }
+    index.resize(std::size_t(outer[cols])), value.resize(std::size_t(outer[cols]));
+    tbb::parallel_for(tbb::blocked_range<Index>(0, cols, 4096), [&](const tbb::blocked_range<Index>& r) {
+      for (Index j = r.begin(); j < r.end(); ++j) {
+        StorageIndex k = outer[j];
+        for (auto e = m.outerIndexPtr()[j]; e < m.outerIndexPtr()[j + 1]; ++e, ++k)
+          index[k] = StorageIndex(m.innerIndexPtr()[e]), value[k] = m.valuePtr()[e];
+        for (; k < outer[j + 1]; ++k) index[k] = index[k - 1], value[k] = Scalar(0);
+      }
+    });
+  }
+  Index cols() const { return outer.empty() ? 0 : Index(outer.size()) - 1; }
+  /// Column j times v, in storage order.
+  template <class Vector>
+  Scalar dot(Index j, const Vector& v) const {
+    const StorageIndex* ix = index.data();
+    const Scalar* x = value.data();
+    Scalar s = 0;
+    for (StorageIndex k = outer[j]; k < outer[j + 1]; k += W)
+      for (int l = 0; l < W; ++l) s += x[k + l] * v[ix[k + l]];
+    return s;
+  }
+};
+
+/// Padding of the operators: their 2D columns hold 5-9 entries (level 0) and
+/// 8-16 (coarse levels); the prolongators' columns and rows 1-8.
+template <class Scalar>
+using PaddedOperator = PaddedColumns<Scalar, 8>;
+template <class Scalar>
+using PaddedTransfer = PaddedColumns<Scalar, 4>;
+
+/// y = a v for a symmetric a (padded, both triangles): y_i = (column i) · v,
 /// rows in parallel, each summed in storage order (thread-count independent).
-template <class Matrix, class Vector>
-void symmetric_times(const Matrix& a, const Vector& v, Vector& y) {
-  y.resize(a.rows());
-  tbb::parallel_for(tbb::blocked_range<Index>(0, a.rows(), 4096), [&](const tbb::blocked_range<Index>& r) {
-    for (Index i = r.begin(); i < r.end(); ++i) y[i] = column_dot(a, i, v);
+template <class Scalar, int W, class Vector>
+void symmetric_times(const PaddedColumns<Scalar, W>& a, const Vector& v, Vector& y) {
+  y.resize(a.rows);
+  tbb::parallel_for(tbb::blocked_range<Index>(0, a.rows, 4096), [&](const tbb::blocked_range<Index>& r) {
+    for (Index i = r.begin(); i < r.end(); ++i) y[i] = a.dot(i, v);
   });
 }
 
@@ -173,12 +238,11 @@ Scalar blocked_sum(Index n, F&& f) {
 }
 
 /// y = a v and returns v · y (a symmetric, both triangles): one pass.
-template <class Matrix, class Vector>
-typename Matrix::Scalar symmetric_times_dot(const Matrix& a, const Vector& v, Vector& y) {
-  using Scalar = typename Matrix::Scalar;
-  y.resize(a.rows());
-  return blocked_sum<Scalar>(a.rows(), [&](Index i) {
-    y[i] = column_dot(a, i, v);
+template <class Scalar, int W, class Vector>
+Scalar symmetric_times_dot(const PaddedColumns<Scalar, W>& a, const Vector& v, Vector& y) {
+  y.resize(a.rows);
+  return blocked_sum<Scalar>(a.rows, [&](Index i) {
+    y[i] = a.dot(i, v);
     return v[i] * y[i];
   });
 }
@@ -259,6 +323,34 @@ class AggregationMultigrid {
     }
   }
 
+  /// Rebuilds the operators of every level for `a` (same size and numbering
+  /// as the matrix of the last setup, e.g. the next Newton system) with the
+  /// current prolongators: P^T A P on each level, the diagonals, smoothing
+  /// weights and the coarsest factor; the aggregates and the prolongator
+  /// smoothing stay those of the last setup. The V-cycle is symmetric positive
+  /// definite for any SPD `a`; how well it preconditions depends on how close
+  /// `a` is to the last setup's matrix (sites that lose or gain a cell make
+  /// it worse). Throws std::invalid_argument on a matrix of another size (the
+  /// hierarchy unchanged) or with a non-positive diagonal on some level (no
+  /// hierarchy left).
+  void refresh(const Matrix& a) {
+    if (levels_.empty() || a.rows() != size() || a.cols() != size())
+      throw std::invalid_argument("AggregationMultigrid::refresh: no hierarchy of this size");
+    try {
+      levels_[0].a = a;
+      levels_[0].a.makeCompressed();
+      for (std::size_t l = 0;; ++l) {
+        prepare(levels_[l]);
+        if (l + 1 == levels_.size()) break;
+        levels_[l + 1].a = detail::galerkin_product(levels_[l].a, levels_[l].p, levels_[l].pt);
+      }
+      factorize_coarsest();
+    } catch (...) {
+      levels_.clear();
+      throw;
+    }
+  }
+
   /// x = M^-1 b, one V-cycle from x = 0 (M symmetric positive definite).
   void apply(const Vector& b, Vector& x) {
     if (levels_.empty() || b.size() != levels_[0].a.rows())
@@ -285,6 +377,8 @@ class AggregationMultigrid {
  private:
   struct Level {
     Matrix a, p, pt;  // a: this level's operator; p: prolongation to it from the next level; pt = p^T
+    detail::PaddedOperator<Scalar> fast_a;  // a, p, pt padded for the cycle's products
+    detail::PaddedTransfer<Scalar> fast_p, fast_pt;
     Vector inv_diag, x, b, r;
     Scalar lambda = 0, jacobi_weight = 0;  // λ >= ρ(D^-1 A), about; Jacobi's weight 4 / (3 λ)
   };
@@ -298,19 +392,29 @@ class AggregationMultigrid {
       Level& level = levels_.emplace_back();
       level.a.swap(current);
       const Index n = level.a.rows();
-      level.inv_diag.resize(n);
-      for (Index i = 0; i < n; ++i) {
-        const Scalar d = level.a.coeff(i, i);
-        if (!(d > 0)) throw std::invalid_argument("AggregationMultigrid: non-positive diagonal entry");
-        level.inv_diag[i] = 1 / d;
-      }
-      level.lambda = spectral_radius_bound(level);
-      level.jacobi_weight = Scalar(4) / (3 * level.lambda);
-      level.x.setZero(n), level.b.setZero(n), level.r.setZero(n);
+      prepare(level);
       if (n <= options_.coarsest_size || int(levels_.size()) >= options_.max_levels) break;
       if (!coarsen(level)) break;
       current = detail::galerkin_product(level.a, level.p, level.pt);
     }
+    factorize_coarsest();
+  }
+  /// The inverse diagonal, smoothing weight and work vectors of a level whose
+  /// operator is set.
+  static void prepare(Level& level) {
+    const Index n = level.a.rows();
+    level.inv_diag.resize(n);
+    for (Index i = 0; i < n; ++i) {
+      const Scalar d = level.a.coeff(i, i);
+      if (!(d > 0)) throw std::invalid_argument("AggregationMultigrid: non-positive diagonal entry");
+      level.inv_diag[i] = 1 / d;
+    }
+    level.fast_a.assign(level.a);
+    level.lambda = spectral_radius_bound(level);
+    level.jacobi_weight = Scalar(4) / (3 * level.lambda);
+    level.x.setZero(n), level.b.setZero(n), level.r.setZero(n);
+  }
+  void factorize_coarsest() {
     coarsest_.compute(levels_.back().a);
     if (coarsest_.info() != Eigen::Success)
       throw std::invalid_argument("AggregationMultigrid: the coarsest matrix cannot be factorized");
@@ -320,7 +424,6 @@ class AggregationMultigrid {
   static void rows(Index n, F&& f) {
     detail::parallel_entries(n, f);
   }
-  static Scalar column_dot(const Matrix& m, Index j, const Vector& v) { return detail::column_dot(m, j, v); }
 
   /// An upper estimate of ρ(D^-1 A): the Gershgorin bound max_i Σ_j |a_ij| / a_ii,
   /// or 1.1 times 15 power iterations when that is smaller (on coarse
@@ -328,23 +431,33 @@ class AggregationMultigrid {
   /// pessimistic and would damp the smoother too much).
   static Scalar spectral_radius_bound(Level& level) {
     const Index n = level.a.rows();
-    Scalar gershgorin = 0;
-    for (Index i = 0; i < n; ++i) {
-      Scalar row = 0;
-      for (typename Matrix::InnerIterator it(level.a, i); it; ++it) row += std::abs(it.value());
-      gershgorin = std::max(gershgorin, row * level.inv_diag[i]);
-    }
+    const Scalar gershgorin = tbb::parallel_reduce(
+        tbb::blocked_range<Index>(0, n, 4096), Scalar(0),
+        [&](const tbb::blocked_range<Index>& r, Scalar m) {
+          for (Index i = r.begin(); i < r.end(); ++i) {
+            Scalar row = 0;
+            for (typename Matrix::InnerIterator it(level.a, i); it; ++it) row += std::abs(it.value());
+            m = std::max(m, row * level.inv_diag[i]);
+          }
+          return m;
+        },
+        [](Scalar x, Scalar y) { return std::max(x, y); });  // exact: any order gives the same maximum
+    // Power iterations on D^-1 A, each one pass: w = D^-1 A (v / ‖v‖) and ‖w‖².
     Vector& v = level.x;
     Vector& w = level.r;
     v.resize(n), w.resize(n);
-    for (Index i = 0; i < n; ++i) v[i] = Scalar((std::uint64_t(i) * 2654435761u) % 1024) / 1024 - Scalar(0.5);
+    Scalar norm = std::sqrt(detail::blocked_sum<Scalar>(n, [&](Index i) {
+      v[i] = Scalar((std::uint64_t(i) * 2654435761u) % 1024) / 1024 - Scalar(0.5);
+      return v[i] * v[i];
+    }));
     Scalar estimate = 0;
-    for (int k = 0; k < 15; ++k) {
-      const Scalar norm = v.norm();
-      if (!(norm > 0)) break;
-      v /= norm;
-      rows(n, [&](Index i) { w[i] = level.inv_diag[i] * column_dot(level.a, i, v); });
-      estimate = w.norm();
+    for (int k = 0; k < 15 && norm > 0; ++k) {
+      const Scalar scale = 1 / norm;
+      norm = std::sqrt(detail::blocked_sum<Scalar>(n, [&](Index i) {
+        w[i] = scale * level.inv_diag[i] * level.fast_a.dot(i, v);
+        return w[i] * w[i];
+      }));
+      estimate = norm;
       v.swap(w);
     }
     return std::min(gershgorin, Scalar(1.1) * estimate > 0 ? Scalar(1.1) * estimate : gershgorin);
@@ -442,6 +555,7 @@ class AggregationMultigrid {
       }
     });
     level.p = Matrix(level.pt.transpose());
+    level.fast_p.assign(level.p), level.fast_pt.assign(level.pt);
     return true;
   }
 
@@ -458,18 +572,18 @@ class AggregationMultigrid {
     // Pre-smoothing from x = 0: the first sweep is x = ω D^-1 b.
     rows(n, [&](Index i) { x[i] = omega * level.inv_diag[i] * b[i]; });
     for (int s = 1; s < options_.smoothing_steps; ++s) sweep(level, b, x);
-    rows(n, [&](Index i) { level.r[i] = b[i] - column_dot(level.a, i, x); });
+    rows(n, [&](Index i) { level.r[i] = b[i] - level.fast_a.dot(i, x); });
     Level& next = levels_[l + 1];
-    rows(next.a.rows(), [&](Index j) { next.b[j] = column_dot(level.p, j, level.r); });
+    rows(next.a.rows(), [&](Index j) { next.b[j] = level.fast_p.dot(j, level.r); });
     cycle(l + 1, next.b, next.x);
-    rows(n, [&](Index i) { x[i] += column_dot(level.pt, i, next.x); });
+    rows(n, [&](Index i) { x[i] += level.fast_pt.dot(i, next.x); });
     for (int s = 0; s < options_.smoothing_steps; ++s) sweep(level, b, x);
   }
   /// One damped Jacobi sweep on x (through level.r).
   void sweep(Level& level, const Vector& b, Vector& x) {
     const Scalar omega = level.jacobi_weight;
     rows(level.a.rows(), [&](Index i) {
-      level.r[i] = x[i] + omega * level.inv_diag[i] * (b[i] - column_dot(level.a, i, x));
+      level.r[i] = x[i] + omega * level.inv_diag[i] * (b[i] - level.fast_a.dot(i, x));
     });
     x.swap(level.r);
   }

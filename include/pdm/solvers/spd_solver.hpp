@@ -14,13 +14,16 @@
 // perturbed one.) With Preconditioner::multigrid, the preconditioner is a
 // smoothed-aggregation multigrid V-cycle (multigrid.hpp) instead of a factor,
 // for the large Laplacians of the capacity solve: its set-up costs a few
-// matrix-vector products where a factorization costs O(n^1.5); a hierarchy
-// is rebuilt when CG stops converging quickly with the old one, and a
+// matrix-vector products where a factorization costs O(n^1.5). When CG stops
+// converging quickly with an old hierarchy, its operators are refreshed for
+// the new matrix (AggregationMultigrid::refresh) and CG goes on from where it
+// stopped; a new hierarchy is built when that does not converge either, and a
 // Cholesky factorization is the fallback when CG fails with a fresh one.
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <type_traits>
 #include <vector>
@@ -99,14 +102,18 @@ class SpdSolver {
   /// residual `tolerance`: by conjugate gradients preconditioned by the
   /// current preconditioner when there is one of the same size and they
   /// converge within `max_iterations` (for an old multigrid hierarchy: or
-  /// twice its first system's iterations); else with a new preconditioner (a
-  /// factorization solves directly; a fresh multigrid hierarchy runs CG up to
-  /// 10 max_iterations, then falls back to a factorization). False if a is
-  /// not positive definite.
+  /// twice its first system's iterations per decade of tolerance, and then
+  /// up to 10 max_iterations more with the hierarchy refreshed for a); else
+  /// with a new preconditioner (a factorization solves directly; a fresh
+  /// multigrid hierarchy runs CG up to 10 max_iterations, then falls back to
+  /// a factorization). False if a is not positive definite.
   bool solve_near(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations = 25) {
     Clock clock{total_seconds_};
     if (preconditioner_ == Preconditioner::multigrid && multigrid_solve(a, b, x, tolerance, max_iterations)) return true;
-    if (live_ == Live::cholesky && rows_ == a.rows() && preconditioned_cg(a, b, x, tolerance, max_iterations)) return true;
+    if (live_ == Live::cholesky && rows_ == a.rows()) {
+      fast_a_.assign(a);
+      if (preconditioned_cg(fast_a_, b, x, tolerance, max_iterations)) return true;
+    }
     {
       Clock setup{setup_seconds_};
       if (!factorize(a)) return false;
@@ -119,6 +126,8 @@ class SpdSolver {
   int factorizations() const { return factorizations_; }
   /// Multigrid hierarchies built by solve_near.
   int multigrid_setups() const { return multigrid_setups_; }
+  /// Multigrid hierarchies refreshed for a nearby matrix by solve_near.
+  int multigrid_refreshes() const { return multigrid_refreshes_; }
   /// Conjugate-gradient iterations done by solve_near, in all.
   int cg_iterations() const { return cg_iterations_; }
   /// Seconds solve_near spent building preconditioners (factorizations and
@@ -139,20 +148,29 @@ class SpdSolver {
   int analyses() const { return analyses_; }
 
  private:
-  // Conjugate gradients from x = 0, every vector operation fused with a dot
-  // product into one parallel pass (detail::blocked_sum: thread-count
+  // Conjugate gradients from x = 0, or from the given x when `warm` (the
+  // tolerance stays relative to ‖b‖), every vector operation fused with a
+  // dot product into one parallel pass (detail::blocked_sum: thread-count
   // independent), the work vectors kept from solve to solve (fresh pages cost
   // more than the arithmetic at 10^6 unknowns).
-  bool preconditioned_cg(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations) {
+  bool preconditioned_cg(const detail::PaddedOperator<Scalar>& fast_a, const Vector& b, Vector& x, Scalar tolerance,
+                         int max_iterations, bool warm = false) {
     const Index n = b.size();
     auto sum = [n](auto&& f) { return detail::blocked_sum<Scalar>(n, f); };
     Vector &r = r_, &z = z_, &p = p_, &ap = ap_;
-    r.resize(n), z.resize(n), p.resize(n), ap.resize(n), x.resize(n);
+    r.resize(n), z.resize(n), p.resize(n), ap.resize(n);
+    if (warm)
+      detail::symmetric_times(fast_a, x, ap);
+    else
+      x.resize(n);
+    Scalar bb = 0;
     Scalar rr = sum([&](Index i) {
-      x[i] = 0, r[i] = b[i];
+      if (!warm) x[i] = 0;
+      r[i] = warm ? b[i] - ap[i] : b[i];
       return r[i] * r[i];
     });
-    const Scalar target = tolerance * std::sqrt(rr);
+    if (warm) bb = sum([&](Index i) { return b[i] * b[i]; });
+    const Scalar target = tolerance * std::sqrt(warm ? bb : rr);
     precondition(r, z);
     Scalar rz = sum([&](Index i) {
       p[i] = z[i];
@@ -161,7 +179,7 @@ class SpdSolver {
     for (int k = 0; k < max_iterations; ++k) {
       if (std::sqrt(rr) <= target) return true;
       ++cg_iterations_;
-      const Scalar pap = detail::symmetric_times_dot(a, p, ap);  // a holds both triangles
+      const Scalar pap = detail::symmetric_times_dot(fast_a, p, ap);  // a holds both triangles
       if (!(pap > 0)) return false;
       const Scalar alpha = rz / pap;
       rr = sum([&](Index i) {
@@ -194,6 +212,7 @@ class SpdSolver {
       for (Index k = 0; k < n; ++k) permuted_b_[k] = b[order_[k]];
     }
     const Matrix& m = renumber_ ? permuted_ : a;
+    fast_a_.assign(m);
     const Vector& mb = renumber_ ? permuted_b_ : b;
     Vector& mx = renumber_ ? permuted_x_ : x;
     auto done = [&] {
@@ -203,10 +222,24 @@ class SpdSolver {
       }
       return true;
     };
-    // An old hierarchy may take up to twice the iterations its first system took.
-    if (live_ == Live::multigrid && multigrid_.size() == n &&
-        preconditioned_cg(m, mb, mx, tolerance, std::max(max_iterations, 2 * fresh_iterations_)))
-      return done();
+    // An old hierarchy may take up to twice the iterations its first system
+    // took (per decade of tolerance); then its operators are refreshed for
+    // this matrix and CG goes on from where it stopped, with the same
+    // budget; then a new hierarchy, still from there.
+    bool warm = false;
+    if (live_ == Live::multigrid && multigrid_.size() == n) {
+      const int budget = std::max(max_iterations, int(std::ceil(2 * fresh_rate_ * decades(tolerance))));
+      if (preconditioned_cg(fast_a_, mb, mx, tolerance, budget)) return done();
+      warm = true;
+      try {
+        Clock setup{setup_seconds_};
+        multigrid_.refresh(m);
+        ++multigrid_refreshes_;
+      } catch (const std::invalid_argument&) {
+        live_ = Live::none;  // a new hierarchy below
+      }
+      if (live_ == Live::multigrid && preconditioned_cg(fast_a_, mb, mx, tolerance, budget, true)) return done();
+    }
     try {
       Clock setup{setup_seconds_};
       multigrid_.setup(m);
@@ -217,10 +250,12 @@ class SpdSolver {
       return false;
     }
     const int before = cg_iterations_;
-    if (!preconditioned_cg(m, mb, mx, tolerance, 10 * max_iterations)) return false;
-    fresh_iterations_ = cg_iterations_ - before;
+    if (!preconditioned_cg(fast_a_, mb, mx, tolerance, 10 * max_iterations, warm)) return false;
+    if (!warm) fresh_rate_ = (cg_iterations_ - before) / decades(tolerance);
     return done();
   }
+  /// Decades of residual reduction asked for (at least one).
+  static double decades(Scalar tolerance) { return std::max(1.0, -std::log10(double(tolerance))); }
   void precondition(const Vector& r, Vector& z) {
     if (live_ == Live::multigrid)
       multigrid_.apply(r, z);
@@ -261,11 +296,13 @@ class SpdSolver {
   Eigen::Index rows_ = 0;
   std::vector<typename Matrix::StorageIndex> outer_, inner_;
   int analyses_ = 0, factorizations_ = 0, multigrid_setups_ = 0, cg_iterations_ = 0;
-  int fresh_iterations_ = 0;  // CG iterations of the current hierarchy's first system
+  int multigrid_refreshes_ = 0;
+  double fresh_rate_ = 0;  // CG iterations per decade of the current hierarchy's first system
   std::vector<Index> order_, rank_;  // breadth-first renumbering for multigrid: new -> old, old -> new
   Matrix permuted_;
   Vector permuted_b_, permuted_x_;
   Vector r_, z_, p_, ap_;  // conjugate gradients' work vectors
+  detail::PaddedOperator<Scalar> fast_a_;  // conjugate gradients' matrix, padded for its products
   double setup_seconds_ = 0, total_seconds_ = 0;  // in solve_near: building preconditioners, in all
 };
 
