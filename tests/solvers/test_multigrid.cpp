@@ -13,6 +13,7 @@
 #include <tbb/global_control.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <random>
 
 #include "pdm/operators/operators.hpp"
@@ -174,17 +175,21 @@ TEST(Multigrid, BreadthFirstRenumberingIsASymmetricPermutation) {
 }
 
 TEST(Multigrid, ResultsDoNotDependOnTheThreadCount) {
-  const Matrix h = newton_matrix<2>(30000, 61);
-  const Vector b = zero_mean_rhs(h.rows(), 62);
+  // A fresh hierarchy, then a nearby system through the refreshed one.
+  const Matrix h0 = newton_matrix<2>(30000, 61), h1 = newton_matrix<2>(30000, 61, 1.1);
+  const Vector b = zero_mean_rhs(h0.rows(), 62);
   auto solve = [&](int threads) {
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
     pdm::SpdSolver<double> solver(pdm::Preconditioner::multigrid);
-    Vector x;
-    EXPECT_TRUE(solver.solve_near(h, b, x, 1e-10));
+    std::array<Vector, 2> x;
+    EXPECT_TRUE(solver.solve_near(h0, b, x[0], 1e-10));
+    EXPECT_TRUE(solver.solve_near(h1, b, x[1], 1e-10));
+    EXPECT_EQ(solver.multigrid_refreshes(), 1);
     return x;
   };
-  const Vector one = solve(1), two = solve(2);
-  for (pdm::Index i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "entry " << i;
+  const auto one = solve(1), two = solve(2);
+  for (int s = 0; s < 2; ++s)
+    for (pdm::Index i = 0; i < one[s].size(); ++i) ASSERT_EQ(one[s][i], two[s][i]) << "system " << s << ", entry " << i;
 }
 
 TEST(Multigrid, ReusesTheHierarchyForNearbySystems) {
@@ -291,20 +296,16 @@ TEST(Multigrid, SolveNearRefreshesAnOldHierarchyThatNoLongerFits) {
   const Matrix h0 = newton_matrix<2>(20000, 101);
   const Matrix h1 = newton_matrix<2>(20000, 101, 1.1);  // 10% larger weights: more hidden cells
   const Vector b = zero_mean_rhs(h0.rows(), 102);
-  auto solve = [&](int threads) {
-    tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
-    pdm::SpdSolver<double> solver(pdm::Preconditioner::multigrid);
-    Vector x;
-    EXPECT_TRUE(solver.solve_near(h0, b, x, 1e-10));
-    EXPECT_TRUE(solver.solve_near(h1, b, x, 1e-10));
-    EXPECT_EQ(solver.multigrid_setups(), 1);
-    EXPECT_EQ(solver.multigrid_refreshes(), 1) << "the old operators no longer fit: refreshed, not rebuilt";
-    EXPECT_EQ(solver.factorizations(), 0);
-    EXPECT_LE(relative_residual(h1, x, b), 1e-10) << "relative to b, after the warm restart";
-    return x;
-  };
-  const Vector one = solve(1), two = solve(2);
-  for (pdm::Index i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "entry " << i;
+  pdm::SpdSolver<double> solver(pdm::Preconditioner::multigrid);
+  Vector x;
+  ASSERT_TRUE(solver.solve_near(h0, b, x, 1e-10));
+  const int fresh = solver.cg_iterations();
+  ASSERT_TRUE(solver.solve_near(h1, b, x, 1e-10));
+  EXPECT_EQ(solver.multigrid_setups(), 1);
+  EXPECT_EQ(solver.multigrid_refreshes(), 1) << "the old operators no longer fit: refreshed, not rebuilt";
+  EXPECT_EQ(solver.factorizations(), 0);
+  EXPECT_GT(solver.cg_iterations() - fresh, 2 * fresh) << "the old hierarchy used up its budget first";
+  EXPECT_LE(relative_residual(h1, x, b), 1e-10) << "relative to b, after the warm restart";
 }
 
 TEST(Multigrid, NonMMatricesFallBackToCholeskyAndBadDiagonalsThrow) {

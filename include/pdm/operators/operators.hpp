@@ -158,26 +158,37 @@ void assemble_laplacian(SparseMatrix<Scalar>& l, Index n, const FacetView<D, Sca
   }
   for (Index c = n; c > 0; --c) outer[c] = outer[c - 1];
   outer[0] = 0;
-  // Sort each (short) column by row, merge repeated rows, set the diagonal,
-  // and close the gaps that merging left.
+  // Sort each (short) column by row, merge repeated rows and set the
+  // diagonal, columns in parallel, each in place; then close the gaps that
+  // merging left (periodic domains only: otherwise no pair repeats).
+  std::vector<StorageIndex> kept(static_cast<std::size_t>(n));
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 4096), [&](const tbb::blocked_range<Index>& r) {
+    for (Index c = r.begin(); c < r.end(); ++c) {
+      const StorageIndex b = outer[c], e = outer[c + 1];
+      for (StorageIndex x = b + 1; x < e; ++x)  // insertion sort: columns hold ~7 entries
+        for (StorageIndex y = x; y > b && rows[y - 1] > rows[y]; --y)
+          std::swap(rows[y - 1], rows[y]), std::swap(vals[y - 1], vals[y]);
+      StorageIndex out = b, diagonal = -1;
+      Scalar sum = 0;
+      for (StorageIndex x = b; x < e; ++x) {
+        if (out > b && rows[out - 1] == rows[x]) {
+          vals[out - 1] += vals[x];
+        } else {
+          if (rows[x] == StorageIndex(c)) diagonal = out;
+          rows[out] = rows[x], vals[out++] = vals[x];
+        }
+        sum += vals[x];
+      }
+      vals[diagonal] = -sum;  // Σ_j A_ij/l_ij: the off-diagonal entries, negated
+      kept[std::size_t(c)] = out - b;
+    }
+  });
   StorageIndex out = 0;
   for (Index c = 0; c < n; ++c) {
-    const StorageIndex b = outer[c], e = outer[c + 1];
-    for (StorageIndex x = b + 1; x < e; ++x)  // insertion sort: columns hold ~7 entries
-      for (StorageIndex y = x; y > b && rows[y - 1] > rows[y]; --y) std::swap(rows[y - 1], rows[y]), std::swap(vals[y - 1], vals[y]);
+    const StorageIndex b = outer[c];
+    if (out != b) std::copy(rows + b, rows + b + kept[c], rows + out), std::copy(vals + b, vals + b + kept[c], vals + out);
     outer[c] = out;
-    StorageIndex diagonal = -1;
-    Scalar sum = 0;
-    for (StorageIndex x = b; x < e; ++x) {
-      if (out > outer[c] && rows[out - 1] == rows[x]) {
-        vals[out - 1] += vals[x];
-      } else {
-        if (rows[x] == StorageIndex(c)) diagonal = out;
-        rows[out] = rows[x], vals[out++] = vals[x];
-      }
-      sum += vals[x];
-    }
-    vals[diagonal] = -sum;  // Σ_j A_ij/l_ij: the off-diagonal entries, negated
+    out += kept[c];
   }
   outer[n] = out;
   l.resizeNonZeros(Index(out));

@@ -143,56 +143,6 @@ void laplacian_components(const SparseMatrix<Scalar>& l, std::vector<Index>& roo
   for (Index i = 0; i < n; ++i) root[i] = find(i);
 }
 
-}  // namespace detail
-
-/// What a sequence of capacity solves on one complex carries from one solve to
-/// the next (Algorithm 1 solves once per position step).
-template <int D, class Scalar = double>
-struct CapacityState {
-  /// On entry, unless empty (size() == 0) or options.start_from_zero, the
-  /// measures of the complex's current state (saves measuring it again); on
-  /// return, those of the solution. Every trial computes measures.parts (at
-  /// least capacity_parts), so a caller that needs the moments afterwards asks
-  /// for them here and gets them without another pass.
-  DensityMeasures<D, Scalar> measures;
-  /// The last Cholesky factor or multigrid hierarchy: the next solve starts
-  /// with conjugate gradients preconditioned by it (SpdSolver::solve_near).
-  SpdSolver<Scalar> linear;
-  /// The numbering of the unknowns of the Newton systems (the complex's
-  /// spatial_rank() when it has one; empty: the cells' indices).
-  std::vector<Index> numbering;
-};
-
-namespace detail {
-
-/// How many sites of c have no cell.
-template <Complex C>
-Index hidden_site_count(const C& c) {
-  Index hidden = 0;
-  for (Index i = 0; i < c.size(); ++i) hidden += c.is_hidden(i);
-  return hidden;
-}
-
-/// The numbering of the unknowns for c (its spatial_rank(), when it has one),
-/// kept in state.numbering; a change drops the preconditioner built for the
-/// old one. A spatial numbering needs no breadth-first renumbering for the
-/// multigrid.
-template <class C, int D, class Scalar>
-std::span<const Index> sync_numbering(const C& c, CapacityState<D, Scalar>& state) {
-  state.linear.set_renumbering(!requires { c.spatial_rank(); });  // no-op when unchanged
-  if constexpr (requires { c.spatial_rank(); }) {
-    const auto r = c.spatial_rank();
-    if (!std::equal(r.begin(), r.end(), state.numbering.begin(), state.numbering.end())) {
-      state.numbering.assign(r.begin(), r.end());
-      state.linear.drop_preconditioner();  // built for another numbering
-    }
-  } else if (!state.numbering.empty()) {  // a state used with a diagram before
-    state.numbering.clear();
-    state.linear.drop_preconditioner();
-  }
-  return state.numbering;
-}
-
 /// A system ½Δ^ρ x = rhs in numbered unknowns, made definite: rhs projected
 /// onto the range (zero mean per connected component of the facet graph),
 /// and one unknown per component pinned to 0 (its diagonal doubled: with a
@@ -243,6 +193,59 @@ struct GaugedSystem {
 
 }  // namespace detail
 
+/// What a sequence of capacity solves on one complex carries from one solve to
+/// the next (Algorithm 1 solves once per position step).
+template <int D, class Scalar = double>
+struct CapacityState {
+  /// On entry, unless empty (size() == 0) or options.start_from_zero, the
+  /// measures of the complex's current state (saves measuring it again); on
+  /// return, those of the solution. Every trial computes measures.parts (at
+  /// least capacity_parts), so a caller that needs the moments afterwards asks
+  /// for them here and gets them without another pass.
+  DensityMeasures<D, Scalar> measures;
+  /// The last Cholesky factor or multigrid hierarchy: the next solve starts
+  /// with conjugate gradients preconditioned by it (SpdSolver::solve_near).
+  SpdSolver<Scalar> linear;
+  /// The numbering of the unknowns of the Newton systems (the complex's
+  /// spatial_rank() when it has one; empty: the cells' indices).
+  std::vector<Index> numbering;
+  /// The last Newton system: its storage serves the next one (at 10^6 cells,
+  /// fresh pages for a new one cost twice its assembly).
+  detail::GaugedSystem<Scalar> system;
+};
+
+namespace detail {
+
+/// How many sites of c have no cell.
+template <Complex C>
+Index hidden_site_count(const C& c) {
+  Index hidden = 0;
+  for (Index i = 0; i < c.size(); ++i) hidden += c.is_hidden(i);
+  return hidden;
+}
+
+/// The numbering of the unknowns for c (its spatial_rank(), when it has one),
+/// kept in state.numbering; a change drops the preconditioner built for the
+/// old one. A spatial numbering needs no breadth-first renumbering for the
+/// multigrid.
+template <class C, int D, class Scalar>
+std::span<const Index> sync_numbering(const C& c, CapacityState<D, Scalar>& state) {
+  state.linear.set_renumbering(!requires { c.spatial_rank(); });  // no-op when unchanged
+  if constexpr (requires { c.spatial_rank(); }) {
+    const auto r = c.spatial_rank();
+    if (!std::equal(r.begin(), r.end(), state.numbering.begin(), state.numbering.end())) {
+      state.numbering.assign(r.begin(), r.end());
+      state.linear.drop_preconditioner();  // built for another numbering
+    }
+  } else if (!state.numbering.empty()) {  // a state used with a diagram before
+    state.numbering.clear();
+    state.linear.drop_preconditioner();
+  }
+  return state.numbering;
+}
+
+}  // namespace detail
+
 /// The first-order change δw of the weights that keeps every mass V_i^ρ of c
 /// when its sites move by dq: differentiating V^ρ(q, w) = const, with
 /// ∂V^ρ/∂q = D^ρ (2.8, density-weighted) and ∂V^ρ/∂w = ½Δ^ρ (2.21),
@@ -281,7 +284,7 @@ std::vector<typename C::Scalar> weights_following_sites(const C& c,
   }
   const std::span<const Index> number = detail::sync_numbering(c, state);
   auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
-  detail::GaugedSystem<Scalar> system;
+  detail::GaugedSystem<Scalar>& system = state.system;
   system.assemble(c, m, number);
   system.rhs.resize(n);
   for (Index i = 0; i < n; ++i) system.rhs[at(i)] = -change[i];
@@ -380,7 +383,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
             multigrid_setups0 = solver.multigrid_setups(), multigrid_refreshes0 = solver.multigrid_refreshes(),
             cg_iterations0 = solver.cg_iterations();
   // The Newton system and its work arrays, their storage reused from step to step.
-  detail::GaugedSystem<Scalar> system;
+  detail::GaugedSystem<Scalar>& system = state.system;
   Vector dw;
   std::vector<Scalar> w0(n), step(n);
   auto max_error = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {

@@ -33,10 +33,10 @@
 //                1.1 times a power-iteration estimate when that is smaller);
 //   refresh      for a nearby matrix of the same size (the next Newton
 //                system), the Galerkin operators, diagonals and coarsest
-//                factor are recomputed with the old prolongators: a third of
-//                a set-up's cost, and nearly a fresh hierarchy's convergence
-//                (at 10^6 cells, 10-14 CG iterations to 1e-4 against 16-26
-//                with the old operators).
+//                factor are recomputed with the old prolongators: less than
+//                half a set-up's cost, and nearly a fresh hierarchy's
+//                convergence (at 10^6 cells, 10-14 CG iterations to 1e-4
+//                against 16-26 with the old operators).
 //
 // Matrix-vector products and smoothing sweeps run in parallel over rows with
 // TBB; every entry is computed by one task in a fixed order, so results do
@@ -99,44 +99,35 @@ Matrix by_columns(Index rows, Index cols, Column&& column) {
   return m;
 }
 
-/// P^T A P for a symmetric a, p and pt = p^T, column by column in two
-/// stages: column J of A P, Σ_{i in column J of p} p_iJ (column i of a), then
-/// Σ_k (A P)_kJ (column k of pt), each accumulated in that order (half the
-/// operations of expanding the triple sum at once).
+/// P^T A P for a symmetric a, p and pt = p^T: column J is
+/// Σ_{i in column J of p} p_iJ Σ_{k in column i of a} a_ki (column k of pt),
+/// accumulated in that order.
 template <class Matrix>
 Matrix galerkin_product(const Matrix& a, const Matrix& p, const Matrix& pt) {
   using Scalar = typename Matrix::Scalar;
   using StorageIndex = typename Matrix::StorageIndex;
-  const Index n = a.rows(), nc = p.cols();
-  struct Accumulator {  // a sparse vector on a dense scratch, all zero between uses
+  const Index nc = p.cols();
+  struct Scratch {  // per thread, all zero between columns
     std::vector<Scalar> sum;
     std::vector<char> touched;
     std::vector<StorageIndex> rows;
-    void add(StorageIndex i, Scalar v) {
-      if (!touched[i]) touched[i] = 1, rows.push_back(i);
-      sum[i] += v;
-    }
-    void clear() {
-      for (StorageIndex i : rows) sum[i] = 0, touched[i] = 0;
-      rows.clear();
-    }
-  };
-  struct Scratch {
-    Accumulator fine, coarse;  // column J of A P (n rows), of P^T A P (nc rows)
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
   return by_columns<Matrix>(nc, nc, [&](Index J, std::vector<std::pair<StorageIndex, Scalar>>& out) {
-    auto& [fine, coarse] = scratch.local();
-    fine.sum.resize(std::size_t(n), Scalar(0)), fine.touched.resize(std::size_t(n), 0);
-    coarse.sum.resize(std::size_t(nc), Scalar(0)), coarse.touched.resize(std::size_t(nc), 0);
+    auto& [sum, touched, rows] = scratch.local();
+    sum.resize(std::size_t(nc), Scalar(0)), touched.resize(std::size_t(nc), 0);
+    rows.clear();
     for (typename Matrix::InnerIterator ip(p, J); ip; ++ip)
-      for (typename Matrix::InnerIterator ia(a, ip.index()); ia; ++ia)
-        fine.add(StorageIndex(ia.index()), ip.value() * ia.value());
-    for (StorageIndex k : fine.rows)
-      for (typename Matrix::InnerIterator it(pt, k); it; ++it) coarse.add(StorageIndex(it.index()), fine.sum[k] * it.value());
-    std::sort(coarse.rows.begin(), coarse.rows.end());
-    for (StorageIndex I : coarse.rows) out.emplace_back(I, coarse.sum[I]);
-    fine.clear(), coarse.clear();
+      for (typename Matrix::InnerIterator ia(a, ip.index()); ia; ++ia) {
+        const Scalar w = ip.value() * ia.value();
+        for (typename Matrix::InnerIterator it(pt, ia.index()); it; ++it) {
+          const StorageIndex I = StorageIndex(it.index());
+          if (!touched[I]) touched[I] = 1, rows.push_back(I);
+          sum[I] += w * it.value();
+        }
+      }
+    std::sort(rows.begin(), rows.end());
+    for (StorageIndex I : rows) out.emplace_back(I, sum[I]), sum[I] = 0, touched[I] = 0;
   });
 }
 
