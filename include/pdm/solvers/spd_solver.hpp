@@ -102,11 +102,11 @@ class SpdSolver {
   /// residual `tolerance`: by conjugate gradients preconditioned by the
   /// current preconditioner when there is one of the same size and they
   /// converge within `max_iterations` (for an old multigrid hierarchy: or
-  /// twice its first system's iterations per decade of tolerance, and then
-  /// up to 10 max_iterations more with the hierarchy refreshed for a); else
-  /// with a new preconditioner (a factorization solves directly; a fresh
-  /// multigrid hierarchy runs CG up to 10 max_iterations, then falls back to
-  /// a factorization). False if a is not positive definite.
+  /// twice its first system's iterations per decade of tolerance, then as
+  /// many more with the hierarchy refreshed for a, warm); else with a new
+  /// preconditioner (a factorization solves directly; a fresh multigrid
+  /// hierarchy runs CG up to 10 max_iterations, then falls back to a
+  /// factorization). False if a is not positive definite.
   bool solve_near(const Matrix& a, const Vector& b, Vector& x, Scalar tolerance, int max_iterations = 25) {
     Clock clock{total_seconds_};
     if (preconditioner_ == Preconditioner::multigrid && multigrid_solve(a, b, x, tolerance, max_iterations)) return true;
@@ -297,7 +297,7 @@ class SpdSolver {
   std::vector<typename Matrix::StorageIndex> outer_, inner_;
   int analyses_ = 0, factorizations_ = 0, multigrid_setups_ = 0, cg_iterations_ = 0;
   int multigrid_refreshes_ = 0;
-  double fresh_rate_ = 0;  // CG iterations per decade of the current hierarchy's first system
+  double fresh_rate_ = 0;  // CG iterations per decade of the last hierarchy that began from x = 0
   std::vector<Index> order_, rank_;  // breadth-first renumbering for multigrid: new -> old, old -> new
   Matrix permuted_;
   Vector permuted_b_, permuted_x_;
