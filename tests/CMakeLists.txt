@@ -32,3 +32,6 @@ if(TARGET test_io AND TARGET pdm_tool)
 endif()
 
 add_subdirectory(consumer)
+
+add_test(NAME HeadersHaveIncludeGuards
+         COMMAND ${CMAKE_COMMAND} -DPDM_SOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/header_guards.cmake)

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_EXAMPLES_PDM_COMMANDS_HPP
+#define PDM_EXAMPLES_PDM_COMMANDS_HPP
 // Self-registering subcommands of the `pdm` tool: each examples/pdm/cmd_*.cpp
 // defines one with `static pdm_tool::Command reg{"name", setup};`, where setup
 // adds the subcommand and its options to the app and sets its callback.
@@ -28,3 +29,5 @@ struct user_error : std::runtime_error {
 };
 
 }  // namespace pdm_tool
+
+#endif  // PDM_EXAMPLES_PDM_COMMANDS_HPP

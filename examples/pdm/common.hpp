@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_EXAMPLES_PDM_COMMON_HPP
+#define PDM_EXAMPLES_PDM_COMMON_HPP
 // Helpers shared by the subcommands of the `pdm` tool:
 //   --dim D          dispatch_dimension(D, []<int D>() { ... }) for D in 2..5
 //   --domain SPEC    parse_domain_spec + make_domain<D>: box:..., torus:L, polygon:FILE
@@ -214,3 +215,5 @@ class RowWriter {
 };
 
 }  // namespace pdm_tool
+
+#endif  // PDM_EXAMPLES_PDM_COMMON_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_EXAMPLES_PDM_DENSITY_OPTION_HPP
+#define PDM_EXAMPLES_PDM_DENSITY_OPTION_HPP
 // `--density uniform|IMAGE`, `--invert`, `--fit-image` and the domain they
 // imply, shared by `pdm capacity` and `pdm cpd`.
 #include <fstream>
@@ -103,3 +104,5 @@ void write_sites_weights_volumes(const std::string& output, const Complex& c, co
 }
 
 }  // namespace pdm_tool
+
+#endif  // PDM_EXAMPLES_PDM_DENSITY_OPTION_HPP

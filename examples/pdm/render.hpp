@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_EXAMPLES_PDM_RENDER_HPP
+#define PDM_EXAMPLES_PDM_RENDER_HPP
 // Cairo drawing shared by the sampling subcommands: dots (stipples, point
 // sets) to SVG or PNG, and simple line plots for `pdm analyze`.
 #include <cairo-svg.h>
@@ -86,3 +87,5 @@ inline void paint_plot(cairo_t* cr, const std::vector<double>& x, const std::vec
 }
 
 }  // namespace pdm_tool
+
+#endif  // PDM_EXAMPLES_PDM_RENDER_HPP

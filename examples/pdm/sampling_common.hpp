@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_EXAMPLES_PDM_SAMPLING_COMMON_HPP
+#define PDM_EXAMPLES_PDM_SAMPLING_COMMON_HPP
 // Progress reporting and densities shared by `pdm bluenoise` and `pdm stipple`.
 #include <chrono>
 #include <iostream>
@@ -26,3 +27,5 @@ void print_summary(std::size_t n, const pdm::BlueNoiseResult<D>& r) {
 }
 
 }  // namespace pdm_tool
+
+#endif  // PDM_EXAMPLES_PDM_SAMPLING_COMMON_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_INSTANCES_HPP
+#define PDM_INSTANCES_HPP
 // Explicit instantiation declarations of pdm's CGAL- and solver-heavy
 // templates for the default traits and D = 2..5. A translation unit that
 // includes this header does not compile them again; one translation unit per D
@@ -57,3 +58,5 @@ PDM_INSTANCES(extern, 4)
 PDM_INSTANCES(extern, 5)
 PDM_IMAGE_INSTANCES(extern)
 #endif
+
+#endif  // PDM_INSTANCES_HPP

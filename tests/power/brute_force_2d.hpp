@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_TESTS_POWER_BRUTE_FORCE_2D_HPP
+#define PDM_TESTS_POWER_BRUTE_FORCE_2D_HPP
 // Independent reference for 2D power cells: cell i is the domain intersected,
 // one Boost.Geometry boolean at a time, with the half-plane
 //   { x : |x - q_i|² - w_i <= |x - q_j|² - w_j }   for every other site j
@@ -103,3 +104,5 @@ inline RefCell brute_force_cell(const BMulti& domain, const pdm::PointList<2>& q
 }  // namespace pdm_test
 
 #pragma GCC diagnostic pop
+
+#endif  // PDM_TESTS_POWER_BRUTE_FORCE_2D_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_TESTS_POWER_DIAGRAM_IDENTITIES_HPP
+#define PDM_TESTS_POWER_DIAGRAM_IDENTITIES_HPP
 // Identities every clipped power diagram satisfies, checked against values
 // computed without the diagram (|Ω|, ∫_Ω x given by the caller).
 #include <gtest/gtest.h>
@@ -83,3 +84,5 @@ void expect_facets_match_weight_derivatives(pdm::PowerDiagram<D> pd, double h) {
 }
 
 }  // namespace pdm_test
+
+#endif  // PDM_TESTS_POWER_DIAGRAM_IDENTITIES_HPP

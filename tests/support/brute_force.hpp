@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_TESTS_SUPPORT_BRUTE_FORCE_HPP
+#define PDM_TESTS_SUPPORT_BRUTE_FORCE_HPP
 // Independent reference for clipped power cells (2D and 3D), used only by the
 // tests. It shares no code with pdm's power diagram: a cell is the polytope
 //   V_i = {x : n_k·x <= c_k (domain)} ∩ {x : 2x·(p_m - q_i) <= |p_m|^2 - |q_i|^2 - w_m + w_i}   (2.2)
@@ -360,3 +361,5 @@ std::vector<BruteCell<D>> brute_force_periodic_cells(const Points<D>& sites, con
 }
 
 }  // namespace pdm_test
+
+#endif  // PDM_TESTS_SUPPORT_BRUTE_FORCE_HPP

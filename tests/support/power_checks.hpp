@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_TESTS_SUPPORT_POWER_CHECKS_HPP
+#define PDM_TESTS_SUPPORT_POWER_CHECKS_HPP
 // Checks shared by the power-diagram tests: the identities every clipped power
 // diagram satisfies, and the comparison with the brute-force reference.
 #include <gtest/gtest.h>
@@ -251,3 +252,5 @@ void expect_matches_product(const PD& pd, const ProductConfig<D>& pc, double tol
 }
 
 }  // namespace pdm_test
+
+#endif  // PDM_TESTS_SUPPORT_POWER_CHECKS_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_TESTS_SUPPORT_PRODUCT_CONFIG_HPP
+#define PDM_TESTS_SUPPORT_PRODUCT_CONFIG_HPP
 // Product configurations with a closed-form power diagram, in any dimension.
 //
 // Sites on a tensor grid q = (a^0_{k_0}, ..., a^{D-1}_{k_{D-1}}) with separable
@@ -130,3 +131,5 @@ ProductConfig<D> product_config(const std::array<std::vector<double>, D>& axes,
 }
 
 }  // namespace pdm_test
+
+#endif  // PDM_TESTS_SUPPORT_PRODUCT_CONFIG_HPP

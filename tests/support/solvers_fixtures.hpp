@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_TESTS_SUPPORT_SOLVERS_FIXTURES_HPP
+#define PDM_TESTS_SUPPORT_SOLVERS_FIXTURES_HPP
 // Random and degenerate site sets shared by tests/operators, tests/solvers and
 // tests/density.
 #include <random>
@@ -58,3 +59,5 @@ inline std::vector<double> random_weights(int n, double scale, unsigned seed) {
 }
 
 }  // namespace pdm_test
+
+#endif  // PDM_TESTS_SUPPORT_SOLVERS_FIXTURES_HPP

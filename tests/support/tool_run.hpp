@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_TESTS_SUPPORT_TOOL_RUN_HPP
+#define PDM_TESTS_SUPPORT_TOOL_RUN_HPP
 // Running the `pdm` tool (PDM_TOOL) from a test as a user would, in a fresh
 // per-test directory.
 #include <gtest/gtest.h>
@@ -58,3 +59,5 @@ class ToolTest : public ::testing::Test {
 };
 
 }  // namespace pdm_test
+
+#endif  // PDM_TESTS_SUPPORT_TOOL_RUN_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_TESTS_SURFACE_SURFACE_FIXTURES_HPP
+#define PDM_TESTS_SURFACE_SURFACE_FIXTURES_HPP
 // Meshes, weights and independent closed-form references for the surface tests.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -178,3 +179,5 @@ inline V3 closed_dual_vertex_gradient(const V3& pi, const V3& pj, const V3& pk, 
 }
 
 }  // namespace pdm_test
+
+#endif  // PDM_TESTS_SURFACE_SURFACE_FIXTURES_HPP

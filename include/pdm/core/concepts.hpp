@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_CORE_CONCEPTS_HPP
+#define PDM_CORE_CONCEPTS_HPP
 // The concepts of pdm (see concepts/*.md for the requirement tables).
 //
 //   Domain ......... a region Ω of R^D that cells are clipped to.
@@ -105,3 +106,5 @@ void for_each_facet(const C& c, F&& f) {
 }
 
 }  // namespace pdm
+
+#endif  // PDM_CORE_CONCEPTS_HPP

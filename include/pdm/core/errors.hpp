@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_CORE_ERRORS_HPP
+#define PDM_CORE_ERRORS_HPP
 // Exceptions thrown by pdm. Every message names the offending item.
 #include <stdexcept>
 #include <string>
@@ -23,3 +24,5 @@ struct io_error : std::runtime_error {
 };
 
 }  // namespace pdm
+
+#endif  // PDM_CORE_ERRORS_HPP

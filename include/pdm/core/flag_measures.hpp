@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_CORE_FLAG_MEASURES_HPP
+#define PDM_CORE_FLAG_MEASURES_HPP
 // Dual-cell measures of a weighted simplicial complex by flag decomposition.
 //
 // For a primal vertex i and a K-simplex σ ∋ i, every flag
@@ -281,3 +282,5 @@ Vec<N, Scalar> weighted_circumcenter(const std::array<Index, K + 1>& simplex, co
 }
 
 }  // namespace pdm
+
+#endif  // PDM_CORE_FLAG_MEASURES_HPP

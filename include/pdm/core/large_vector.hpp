@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_CORE_LARGE_VECTOR_HPP
+#define PDM_CORE_LARGE_VECTOR_HPP
 // LargeVector<T>: std::vector for the big per-diagram arrays (cells,
 // adjacency, circumcenters, measures, facets). Blocks of 4 MiB and more are
 // 2 MiB-aligned and advised to use transparent huge pages (Linux, THP in
@@ -62,3 +63,5 @@ template <class T>
 using LargeVector = std::vector<T, LargeAllocator<T>>;
 
 }  // namespace pdm
+
+#endif  // PDM_CORE_LARGE_VECTOR_HPP

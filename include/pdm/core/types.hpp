@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_CORE_TYPES_HPP
+#define PDM_CORE_TYPES_HPP
 // Basic vocabulary types shared by every part of pdm.
 #include <Eigen/Dense>
 #include <cmath>
@@ -44,3 +45,5 @@ bool is_finite(const Vec<D, Scalar>& v) {
 }
 
 }  // namespace pdm
+
+#endif  // PDM_CORE_TYPES_HPP

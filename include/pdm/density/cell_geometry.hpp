@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DENSITY_CELL_GEOMETRY_HPP
+#define PDM_DENSITY_CELL_GEOMETRY_HPP
 // What density integration needs from a complex beyond the Complex concept:
 // the cell geometry itself. PowerDiagram<D> provides it as
 //   for_each_cell_simplex(i, visit)  the signed orthoschemes (p_0 = q_i, ..., p_D)
@@ -153,3 +154,5 @@ class FacetLocator {
 };
 
 }  // namespace pdm
+
+#endif  // PDM_DENSITY_CELL_GEOMETRY_HPP

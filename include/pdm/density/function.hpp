@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DENSITY_FUNCTION_HPP
+#define PDM_DENSITY_FUNCTION_HPP
 // FunctionDensity: an analytic density ρ(x), integrated by quadrature over
 // the signed orthoschemes (p_0 = q_i, ..., p_D) whose signed sum is each cell
 // (for_each_cell_simplex; any dimension), and over their top faces for the
@@ -147,3 +148,5 @@ DensityMeasures<C::dimension, typename C::Scalar> measure(const C& c,
 }
 
 }  // namespace pdm
+
+#endif  // PDM_DENSITY_FUNCTION_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DENSITY_IMAGE_HPP
+#define PDM_DENSITY_IMAGE_HPP
 // ImageDensity: a non-negative piecewise-constant density on a pixel grid
 // (zero pixels allowed), integrated EXACTLY over every clipped cell of a 2D
 // complex (3.4.4): V_i^ρ, b_i^ρ, ∫ρ|x - q_i|², and along every facet A_ij^ρ,
@@ -401,3 +402,5 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
 }
 
 }  // namespace pdm
+
+#endif  // PDM_DENSITY_IMAGE_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DENSITY_IMAGE_IO_HPP
+#define PDM_DENSITY_IMAGE_IO_HPP
 // Loading an ImageDensity from PNG, JPEG, binary PGM/PPM (P5/P6), BMP, TGA...
 // through stb_image (Debian libstb-dev; pdm::pdm links libstb, so no
 // STB_IMAGE_IMPLEMENTATION is needed). Grey images are taken as they are,
@@ -56,3 +57,5 @@ inline ImageDensity load_image_density(const std::string& path, const ImageLoadO
 }
 
 }  // namespace pdm
+
+#endif  // PDM_DENSITY_IMAGE_IO_HPP

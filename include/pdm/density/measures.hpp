@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DENSITY_MEASURES_HPP
+#define PDM_DENSITY_MEASURES_HPP
 // Cell and facet measures of a complex under a density ρ (3.4):
 //   V_i^ρ = ∫_{V_i} ρ,  b_i^ρ = ∫_{V_i} ρx / V_i^ρ,  ∫_{V_i} ρ|x - q_i|²,
 //   A_ij^ρ = ∫_{A_ij} ρ,  b_ij^ρ,  ∫_{A_ij} ρ (x - b_ij^ρ)(x - b_ij^ρ)^T,
@@ -93,3 +94,5 @@ concept DensityFor = Complex<C> && Density<R, C::dimension, typename C::Scalar> 
                      };
 
 }  // namespace pdm
+
+#endif  // PDM_DENSITY_MEASURES_HPP

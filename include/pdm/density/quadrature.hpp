@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DENSITY_QUADRATURE_HPP
+#define PDM_DENSITY_QUADRATURE_HPP
 // Grundmann-Möller quadrature on the m-simplex, any m >= 1 and any odd degree
 // d = 2s + 1 (A. Grundmann, H. M. Möller, SIAM J. Numer. Anal. 15, 1978):
 //   ∫_T f ≈ |T| m! Σ_{i=0..s} (-1)^i 2^{-2s} (d+m-2i)^d / (i! (d+m-i)!)
@@ -59,3 +60,5 @@ inline SimplexRule grundmann_moller_rule(int m, int degree) {
 }
 
 }  // namespace pdm
+
+#endif  // PDM_DENSITY_QUADRATURE_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DENSITY_UNIFORM_HPP
+#define PDM_DENSITY_UNIFORM_HPP
 // The uniform density ρ = 1: its measures are the complex's own (V_i, b_i,
 // ∫|x - q_i|², A_ij, b_ij), copied, so it costs nothing extra. The facet
 // covariances (Hessian 2.25) are integrated exactly over the signed
@@ -99,3 +100,5 @@ DensityMeasures<C::dimension, typename C::Scalar> measure(const C& c, const Unif
 }
 
 }  // namespace pdm
+
+#endif  // PDM_DENSITY_UNIFORM_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DOMAIN_ANY_DOMAIN_HPP
+#define PDM_DOMAIN_ANY_DOMAIN_HPP
 // The domains a PowerDiagram<D> can be clipped to, chosen at run time.
 #include <variant>
 
@@ -28,3 +29,5 @@ template <int D>
 using AnyDomain = typename detail::AnyDomainOf<D>::type;
 
 }  // namespace pdm
+
+#endif  // PDM_DOMAIN_ANY_DOMAIN_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DOMAIN_BOX_HPP
+#define PDM_DOMAIN_BOX_HPP
 // Axis-aligned box [lower, upper] in R^D: the default domain, any D.
 #include <vector>
 
@@ -51,3 +52,5 @@ class Box {
 };
 
 }  // namespace pdm
+
+#endif  // PDM_DOMAIN_BOX_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DOMAIN_CONVEX_POLYTOPE_HPP
+#define PDM_DOMAIN_CONVEX_POLYTOPE_HPP
 // Convex polytope {x : n_k·x <= c_k for all k} in R^2 or R^3.
 #include <algorithm>
 #include <array>
@@ -132,3 +133,5 @@ class ConvexPolytope {
 };
 
 }  // namespace pdm
+
+#endif  // PDM_DOMAIN_CONVEX_POLYTOPE_HPP

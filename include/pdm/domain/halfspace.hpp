@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DOMAIN_HALFSPACE_HPP
+#define PDM_DOMAIN_HALFSPACE_HPP
 #include "pdm/core/types.hpp"
 
 namespace pdm {
@@ -30,3 +31,5 @@ SitePlacement site_placement(const Dom& d, const Planes& planes, const Point& x)
 }
 
 }  // namespace pdm
+
+#endif  // PDM_DOMAIN_HALFSPACE_HPP

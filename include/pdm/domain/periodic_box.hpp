@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DOMAIN_PERIODIC_BOX_HPP
+#define PDM_DOMAIN_PERIODIC_BOX_HPP
 // Flat torus: the box [lower, lower + period) with opposite faces identified.
 #include "pdm/core/types.hpp"
 
@@ -48,3 +49,5 @@ class PeriodicBox {
 };
 
 }  // namespace pdm
+
+#endif  // PDM_DOMAIN_PERIODIC_BOX_HPP

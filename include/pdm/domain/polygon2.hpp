@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_DOMAIN_POLYGON2_HPP
+#define PDM_DOMAIN_POLYGON2_HPP
 // Polygon2: a non-convex polygon with holes in R^2 (closed set), the domain
 // Ω of a PowerDiagram<2> that is not convex.
 //
@@ -486,3 +487,5 @@ class Polygon2 {
 }  // namespace pdm
 
 #pragma GCC diagnostic pop
+
+#endif  // PDM_DOMAIN_POLYGON2_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_IO_MESH_IO_HPP
+#define PDM_IO_MESH_IO_HPP
 // Triangle mesh files (OFF, OBJ, PLY, STL) through CGAL's polygon-soup
 // readers and writers, per-vertex weights from a text file or a PLY vertex
 // property. Vertex and face order are the file's. Validation (manifold,
@@ -182,3 +183,5 @@ void write_ply_with_weights(const std::string& path, const SurfaceMesh<Scalar>& 
 }
 
 }  // namespace pdm
+
+#endif  // PDM_IO_MESH_IO_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_IO_TEXT_HPP
+#define PDM_IO_TEXT_HPP
 // Parsing the whitespace-separated numbers of pdm's text inputs (sites,
 // weights, polygon rings): std::from_chars, so "nan" and "inf" parse (and are
 // then rejected by the caller with a message naming them), a leading '+' is
@@ -39,3 +40,5 @@ inline bool is_blank_or_comment(std::string_view line) {
 }
 
 }  // namespace pdm::io
+
+#endif  // PDM_IO_TEXT_HPP

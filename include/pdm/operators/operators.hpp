@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_OPERATORS_OPERATORS_HPP
+#define PDM_OPERATORS_OPERATORS_HPP
 // Discrete differential operators of an orthogonal primal-dual complex
 // (2.8-2.17), as Eigen sparse matrices, written once against the Complex
 // concept (power diagrams in any D, weighted triangulations of surfaces).
@@ -386,3 +387,5 @@ std::vector<char> boundary_mask(const C& c) {
 }
 
 }  // namespace pdm
+
+#endif  // PDM_OPERATORS_OPERATORS_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_POWER_CELL_ASSEMBLY_HPP
+#define PDM_POWER_CELL_ASSEMBLY_HPP
 // Measures of one power cell in 2D and 3D, assembled from the simplices around
 // its site with one weighted circumcenter (2.3) per simplex, computed once.
 //
@@ -174,3 +175,5 @@ class CellAssembler {
 };
 
 }  // namespace pdm
+
+#endif  // PDM_POWER_CELL_ASSEMBLY_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_POWER_POWER_DIAGRAM_HPP
+#define PDM_POWER_POWER_DIAGRAM_HPP
 // PowerDiagram<D>: the power diagram of weighted sites clipped to a domain,
 // with every measure of Chapter 2 (V_i, b_i, ∫|x-q_i|^2, A_ij, b_ij, l_ij and
 // the boundary part V_i ∩ ∂Ω). Models MovableComplex and EmbeddedComplex.
@@ -869,3 +870,5 @@ void PowerDiagram<D, Traits>::update() {
 }
 
 }  // namespace pdm
+
+#endif  // PDM_POWER_POWER_DIAGRAM_HPP

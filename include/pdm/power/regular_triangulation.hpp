@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_POWER_REGULAR_TRIANGULATION_HPP
+#define PDM_POWER_REGULAR_TRIANGULATION_HPP
 // Thin adapters over CGAL's regular triangulations (2D, 3D, dD), exposing the
 // one thing pdm needs: the finite full cells as tuples of input indices.
 // Everything downstream (dual measures, clipping) is dimension-generic.
@@ -721,3 +722,5 @@ void RegularTriangulation<D, Traits>::extract(TriangulationCells<D>& out, Index 
 }
 
 }  // namespace pdm
+
+#endif  // PDM_POWER_REGULAR_TRIANGULATION_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SAMPLING_BLUE_NOISE_HPP
+#define PDM_SAMPLING_BLUE_NOISE_HPP
 // Blue-noise sampling through optimal transport (Ch. 3, Algorithm 1), as an
 // instantiation of the generic pieces: PowerDiagram<D>, solve_capacities and
 // centroidal (schedule: Lloyd, then Armijo gradient descent, each alternating
@@ -194,3 +195,5 @@ BlueNoiseResult<D> blue_noise(const AnyDomain<D>& domain, const Rho& density, In
 }
 
 }  // namespace pdm
+
+#endif  // PDM_SAMPLING_BLUE_NOISE_HPP

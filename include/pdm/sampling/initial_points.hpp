@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SAMPLING_INITIAL_POINTS_HPP
+#define PDM_SAMPLING_INITIAL_POINTS_HPP
 // Random points conforming to a density ρ (Algorithm 1, line 2), reproducible
 // for a seed: rejection sampling in the domain's bounding box against an upper
 // bound of ρ. A density may provide `upper_bound()` (ImageDensity: its largest
@@ -85,3 +86,5 @@ PointList<D> initial_points(const AnyDomain<D>& domain, const Rho& density, Inde
 }
 
 }  // namespace pdm
+
+#endif  // PDM_SAMPLING_INITIAL_POINTS_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SAMPLING_POINT_SET_ANALYSIS_HPP
+#define PDM_SAMPLING_POINT_SET_ANALYSIS_HPP
 // Spectral and spatial statistics of periodic 2D point sets in [0,1)^2, as used
 // to evaluate blue noise (thesis 3.5; Ulichney 1987; PSA, UTK):
 //   periodogram  P(k) = |Σ_j exp(-2πi k·x_j)|^2 / N for integer k,
@@ -156,3 +157,5 @@ inline NearestNeighbourStats nearest_neighbour_stats(std::span<const Vec<2>> poi
 }
 
 }  // namespace pdm
+
+#endif  // PDM_SAMPLING_POINT_SET_ANALYSIS_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SAMPLING_REGULARITY_HPP
+#define PDM_SAMPLING_REGULARITY_HPP
 // Regularity detection (3.4.6): the score of site i is the mean absolute
 // deviation of the local transport costs T_i = ∫_{V_i} ρ|x - q_i|² over its
 // neighbours,
@@ -49,3 +50,5 @@ std::vector<Index> aliased_sites(const C& c, std::span<const typename C::Scalar>
 }
 
 }  // namespace pdm
+
+#endif  // PDM_SAMPLING_REGULARITY_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SOLVERS_CAPACITY_HPP
+#define PDM_SOLVERS_CAPACITY_HPP
 // Capacity-constrained complexes (2.19-2.22, 3.4.2): the weights w that give
 // every cell its target measure V̄_i under a density ρ, by damped Newton on
 // the concave energy F (2.19/3.6), whose gradient is V̄ - V^ρ (2.20) and
@@ -600,3 +601,5 @@ CapacityResult solve_equal_capacities(C& c, const Rho& density = {}, const Capac
 }
 
 }  // namespace pdm
+
+#endif  // PDM_SOLVERS_CAPACITY_HPP

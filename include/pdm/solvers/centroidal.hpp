@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SOLVERS_CENTROIDAL_HPP
+#define PDM_SOLVERS_CENTROIDAL_HPP
 // Centroidal power diagrams (2.23-2.25, 3.4.3): sites q minimising F^ρ(q, w)
 // at fixed weights, i.e. q_i = b_i^ρ, optionally alternating with the capacity
 // solve (the loop of Algorithm 1, lines 3-18, without regularity breaking):
@@ -352,3 +353,5 @@ void lloyd_step(C& c, const Rho& density = {}) {
 }
 
 }  // namespace pdm
+
+#endif  // PDM_SOLVERS_CENTROIDAL_HPP

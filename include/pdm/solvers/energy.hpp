@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SOLVERS_ENERGY_HPP
+#define PDM_SOLVERS_ENERGY_HPP
 // The energy of constrained power diagrams and its derivatives, from the
 // density measures of a complex (density/measures.hpp), so that users can plug
 // them into any optimiser:
@@ -134,3 +135,5 @@ SparseMatrix<typename C::Scalar> sites_hessian(const C& c, const DensityMeasures
 }
 
 }  // namespace pdm
+
+#endif  // PDM_SOLVERS_ENERGY_HPP

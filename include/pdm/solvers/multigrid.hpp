@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SOLVERS_MULTIGRID_HPP
+#define PDM_SOLVERS_MULTIGRID_HPP
 // Smoothed-aggregation algebraic multigrid (Vaněk, Mandel & Brezina,
 // Computing 56, 1996), the preconditioner of the large Newton systems of the
 // capacity solve (2.22): weighted Laplacians Δ^ρ of power diagrams,
@@ -586,3 +587,5 @@ class AggregationMultigrid {
 
 
 }  // namespace pdm
+
+#endif  // PDM_SOLVERS_MULTIGRID_HPP

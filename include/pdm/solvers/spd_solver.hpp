@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SOLVERS_SPD_SOLVER_HPP
+#define PDM_SOLVERS_SPD_SOLVER_HPP
 // Sparse symmetric positive definite solves for the Newton systems (2.22,
 // 2.25): CHOLMOD's Cholesky through Eigen's CholmodSupport when
 // pdm::cholmod is linked (PDM_HAVE_CHOLMOD), Eigen's SimplicialLDLT otherwise
@@ -307,3 +308,5 @@ class SpdSolver {
 };
 
 }  // namespace pdm
+
+#endif  // PDM_SOLVERS_SPD_SOLVER_HPP

@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SURFACE_DEC_HPP
+#define PDM_SURFACE_DEC_HPP
 // Discrete exterior calculus on a weighted triangulation (thesis 5.4).
 //
 //   d0      |E| x |V|   (d0 u)_e = u_high - u_low        (edges oriented low -> high)
@@ -138,3 +139,5 @@ SparseMatrix<typename Traits::Scalar> strong_laplacian(const WeightedTriangulati
 }
 
 }  // namespace pdm::dec
+
+#endif  // PDM_SURFACE_DEC_HPP

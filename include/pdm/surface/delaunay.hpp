@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SURFACE_DELAUNAY_HPP
+#define PDM_SURFACE_DELAUNAY_HPP
 // Weighted Delaunay triangulations by edge flips (thesis 5.3, [Gli07]): flip
 // every interior edge whose dual length is negative (A_ij < 0) until none is.
 //
@@ -237,3 +238,5 @@ DelaunayReport make_weighted_delaunay(WeightedTriangulation<Traits>& wt, const D
 }
 
 }  // namespace pdm
+
+#endif  // PDM_SURFACE_DELAUNAY_HPP

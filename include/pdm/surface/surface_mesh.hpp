@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SURFACE_SURFACE_MESH_HPP
+#define PDM_SURFACE_SURFACE_MESH_HPP
 // SurfaceMesh: a validated, manifold, oriented triangle mesh in R^3 (planar
 // meshes have z = 0) stored as compact index arrays, with one length per edge
 // as its metric (Def. 6.3.1: lengths are what every measure is computed from,
@@ -525,3 +526,5 @@ class SurfaceMesh {
 };
 
 }  // namespace pdm
+
+#endif  // PDM_SURFACE_SURFACE_MESH_HPP

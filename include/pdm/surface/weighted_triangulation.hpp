@@ -1,4 +1,5 @@
-#pragma once
+#ifndef PDM_SURFACE_WEIGHTED_TRIANGULATION_HPP
+#define PDM_SURFACE_WEIGHTED_TRIANGULATION_HPP
 // WeightedTriangulation: a triangle mesh with one weight per vertex and its
 // orthogonal dual (thesis Ch. 5). Models Complex and MutableComplex; it does
 // not model EmbeddedComplex: on a curved surface a dual cell is a union of
@@ -355,3 +356,5 @@ static_assert(MutableComplex<WeightedTriangulation<>>);
 static_assert(!EmbeddedComplex<WeightedTriangulation<>>);
 
 }  // namespace pdm
+
+#endif  // PDM_SURFACE_WEIGHTED_TRIANGULATION_HPP
