@@ -31,11 +31,13 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "pdm/core/large_vector.hpp"
 #include "pdm/core/types.hpp"
+#include "pdm/power/power_predicates.hpp"
 
 namespace pdm {
 
@@ -246,7 +248,7 @@ Index locate(const TriangulationCells<2>& tc, const Points& points, const Vec<2>
 template <class Points, class Weights>
 bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weights& weights, bool regular_already = false) {
   using K = CGAL::Epick;
-  const auto power_side = K().power_side_of_oriented_power_circle_2_object();
+  const PowerSideOfOrientedPowerCircle2 power_side;  // Epick's, semi-statically filtered
   const auto orientation = K().orientation_2_object();
   auto weighted = [&](Index v) {
     return K::Weighted_point_2(K::Point_2(points[v][0], points[v][1]), weights[v]);
@@ -496,7 +498,9 @@ class CgalTriangulation;
 // ---------------------------------------------------------------- 2D
 template <class Traits>
 class CgalTriangulation<2, Traits> {
-  using K = typename Traits::Kernel;
+  // Epick's power test through a semi-static filter (power_predicates.hpp)
+  using K = std::conditional_t<std::is_same_v<typename Traits::Kernel, CGAL::Epick>, EpickFilteredPower2,
+                               typename Traits::Kernel>;
   using Vb = CGAL::Triangulation_vertex_base_with_info_2<Index, K, CGAL::Regular_triangulation_vertex_base_2<K>>;
   // face info: the face's position in the extracted cells (adjacency)
   using Fb = CGAL::Triangulation_face_base_with_info_2<Index, K, CGAL::Regular_triangulation_face_base_2<K>>;
