@@ -229,3 +229,88 @@ TEST(PowerRepair, CoincidingSitesAreRejectedAndFarMovesRebuild) {
   EXPECT_EQ(pd.repaired_updates(), repaired);
   expect_same_diagram(pd, pdm::PowerDiagram<2>(box, q), V<2>::Zero());
 }
+
+namespace {
+
+/// update_unless_hidden() along a walk of weight perturbations: the same
+/// hidden flags as a fresh build, measures only when no site is hidden (then
+/// bit for bit those of a twin diagram updated with update() along the same
+/// walk), accessors that throw in between, and update() that brings every
+/// measure back.
+template <class Dom>
+void check_update_unless_hidden(const Dom& domain, const pdm::PointList<2>& q, const V<2>& period,
+                                std::uint64_t seed) {
+  const Index n = Index(q.size());
+  const double h2 = domain.volume() / double(n);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0, 1);
+  pdm::PowerDiagram<2> pd(domain, q), twin(domain, q);
+  int skipped = 0, measured = 0;
+  for (double size : {1e-3, 0.3, 1e-3, 3.0, 1e-3, 0.1}) {
+    std::vector<double> w(n);
+    for (auto& x : w) x = size * h2 * gauss(rng);
+    SCOPED_TRACE("perturbation " + std::to_string(size) + " h^2");
+    pd.set_weights(w);
+    twin.set_weights(w);
+    const bool built = pd.update_unless_hidden();
+    twin.update();
+    const pdm::PowerDiagram<2> fresh(domain, q, w);
+    Index hidden = 0;
+    for (Index i = 0; i < n; ++i) {
+      hidden += fresh.is_hidden(i);
+      EXPECT_EQ(pd.is_hidden(i), fresh.is_hidden(i)) << "site " << i;
+    }
+    EXPECT_EQ(built, hidden == 0);
+    if (built) {
+      ++measured;
+      expect_same_diagram(pd, fresh, period);
+      for (Index i = 0; i < n; ++i) EXPECT_EQ(pd.volume(i), twin.volume(i)) << "site " << i;
+      EXPECT_EQ(pd.facets().size(), twin.facets().size());
+    } else {
+      ++skipped;
+      EXPECT_THROW((void)pd.volume(0), pdm::numerical_error);
+      EXPECT_THROW((void)pd.facets(), pdm::numerical_error);
+      EXPECT_THROW((void)pd.centroid(0), pdm::numerical_error);
+      EXPECT_THROW((void)pd.cell_polygon(0), pdm::numerical_error);
+    }
+  }
+  EXPECT_GT(skipped, 0);
+  EXPECT_GT(measured, 0);
+  pd.update();
+  expect_same_diagram(pd, pdm::PowerDiagram<2>(domain, q, std::vector<double>(pd.weights().begin(), pd.weights().end())),
+                      period);
+}
+
+}  // namespace
+
+TEST(PowerRepair, UpdateUnlessHiddenMeasuresOnlyStatesWithoutHiddenSites) {
+  const pdm::Box<2> box;
+  check_update_unless_hidden(box, random_sites_in(box, 1500, 91), V<2>::Zero(), 92);
+  const pdm::PeriodicBox<2> torus;
+  check_update_unless_hidden(torus, random_sites_in(torus, 1500, 93), V<2>(1, 1), 94);
+}
+
+TEST(PowerRepair, UpdateUnlessHiddenAlwaysMeasuresOnAPolygon) {
+  // The L-shape: clipping may hide what the triangulation shows.
+  const pdm::Polygon2 l_shape({{V<2>(0, 0), V<2>(2, 0), V<2>(2, 1), V<2>(1, 1), V<2>(1, 2), V<2>(0, 2)}});
+  pdm::PointList<2> q;
+  std::mt19937_64 rng(95);
+  std::uniform_real_distribution<double> u(0.01, 1.99);
+  while (q.size() < 400) {
+    const V<2> x(u(rng), u(rng));
+    if (l_shape.contains(x)) q.push_back(x);
+  }
+  pdm::PowerDiagram<2> pd(l_shape, q);
+  std::normal_distribution<double> gauss(0, 1);
+  std::vector<double> w(q.size());
+  for (auto& x : w) x = 2.0 * (3.0 / 400) * gauss(rng);  // hides sites
+  pd.set_weights(w);
+  const bool built = pd.update_unless_hidden();
+  const pdm::PowerDiagram<2> fresh(l_shape, q, w);
+  Index hidden = 0;
+  for (Index i = 0; i < Index(q.size()); ++i) hidden += fresh.is_hidden(i);
+  EXPECT_GT(hidden, 0);
+  EXPECT_EQ(built, hidden == 0);
+  for (Index i = 0; i < Index(q.size()); ++i)  // measured: a repair against a fresh build, to rounding
+    EXPECT_NEAR(pd.volume(i), fresh.volume(i), 1e-12 * 3.0 / 400) << "site " << i;
+}

@@ -72,27 +72,27 @@ class PowerDiagram {
   Index size() const { return Index(sites_.size()); }
   const Point& site(Index i) const { return sites_[i]; }
   Scalar weight(Index i) const { return weights_[i]; }
-  Scalar volume(Index i) const { return volume_[i]; }
+  Scalar volume(Index i) const { return measured(), volume_[i]; }
   bool is_hidden(Index i) const { return hidden_[i] != 0; }
-  std::span<const FacetType> facets() const { return facets_; }
+  std::span<const FacetType> facets() const { return measured(), std::span<const FacetType>(facets_); }
   // ---- EmbeddedComplex ----------------------------------------------------
   /// b_i; NaN for a hidden site.
-  const Point& centroid(Index i) const { return centroid_[i]; }
+  const Point& centroid(Index i) const { return measured(), centroid_[i]; }
   /// ∫_{V_i} |x - q_i|^2 dx.
-  Scalar second_moment(Index i) const { return second_moment_[i]; }
+  Scalar second_moment(Index i) const { return measured(), second_moment_[i]; }
   /// Measure of V_i ∩ ∂Ω.
-  Scalar boundary_area(Index i) const { return boundary_area_[i]; }
+  Scalar boundary_area(Index i) const { return measured(), boundary_area_[i]; }
   /// Centroid of V_i ∩ ∂Ω (NaN when the cell does not touch ∂Ω).
-  const Point& boundary_centroid(Index i) const { return boundary_centroid_[i]; }
+  const Point& boundary_centroid(Index i) const { return measured(), boundary_centroid_[i]; }
   /// ∫_{V_i ∩ ∂Ω} n dx (outward normal n); Σ_j A_ij (q_j-q_i)/l_ij + this = 0.
-  const Point& boundary_normal_integral(Index i) const { return boundary_normal_[i]; }
+  const Point& boundary_normal_integral(Index i) const { return measured(), boundary_normal_[i]; }
   /// Number of sites sharing with i a facet of positive measure.
-  Index neighbour_count(Index i) const { return neighbour_count_[i]; }
+  Index neighbour_count(Index i) const { return measured(), neighbour_count_[i]; }
 
   const AnyDomain<D>& domain() const { return domain_; }
   std::span<const Point> sites() const { return sites_; }
   std::span<const Scalar> weights() const { return weights_; }
-  std::span<const Scalar> volumes() const { return volume_; }
+  std::span<const Scalar> volumes() const { return measured(), std::span<const Scalar>(volume_); }
   Scalar domain_volume() const { return std::visit([](const auto& d) { return Scalar(d.volume()); }, domain_); }
 
   // ---- MutableComplex / MovableComplex --------------------------------------
@@ -118,6 +118,16 @@ class PowerDiagram {
   /// number of sites) moved little; it falls back on the rebuild whenever
   /// flips cannot do it alone. Both give the same diagram.
   void update();
+  /// update(), except when some site ends up without a cell: then the result
+  /// is false and only the hidden flags are computed, not the measures.
+  /// Until the next update() (or update_unless_hidden() that returns true),
+  /// size(), site(), weight(), is_hidden() and the setters work, and every
+  /// measure or cell accessor throws pdm::numerical_error. For line searches
+  /// that reject any state with a hidden site (solve_capacities): such a
+  /// trial costs the triangulation alone. Non-convex domains (Polygon2, whose
+  /// clipping may hide more sites) always measure, and return false when a
+  /// site is hidden.
+  bool update_unless_hidden();
   /// How many update() calls repaired the last triangulation instead of
   /// rebuilding it (for benchmarks and tests).
   std::size_t repaired_updates() const { return repaired_updates_; }
@@ -133,6 +143,7 @@ class PowerDiagram {
   /// Integrals over the cell of any function are the signed sums over these.
   template <class Visit>
   void for_each_cell_simplex(Index i, Visit&& visit) const {
+    measured();
     if (hidden_[i]) return;
     const Index k = rank_[i], n = size();
     auto visit_public = [&](const Flag<D, D, Scalar>& flag) {
@@ -159,13 +170,14 @@ class PowerDiagram {
     requires(D == 2)
   {
     std::pair<std::vector<Point>, std::vector<Index>> out;
-    convex_cell_polygon(i, out.first, out.second);
+    cell_polygon(i, out.first, out.second);
     return out;
   }
   /// The same into the caller's buffers (cleared first), for loops over cells.
   void cell_polygon(Index i, std::vector<Point>& poly, std::vector<Index>& labels) const
     requires(D == 2)
   {
+    measured();
     convex_cell_polygon(i, poly, labels);
   }
   /// The cell at position k of spatial_order() (k is not a site index), its
@@ -174,6 +186,7 @@ class PowerDiagram {
   void spatial_cell_polygon(Index k, Point& site, std::vector<Point>& poly, std::vector<Index>& labels) const
     requires(D == 2)
   {
+    measured();
     poly.clear();
     labels.clear();
     if (k < 0 || k >= size()) return;
@@ -219,6 +232,12 @@ class PowerDiagram {
   std::span<const Index> spatial_order() const { return order_; }
 
  private:
+  /// Throws after an update_unless_hidden() that skipped the measures.
+  void measured() const {
+    if (measures_pending_)
+      throw numerical_error(
+          "PowerDiagram: no measures after update_unless_hidden() found hidden sites; call update() first");
+  }
   // ------------------------------------------------------------- validation
   void validate_sites(std::span<const Point> q) const {
     if (q.empty()) throw invalid_input("PowerDiagram: no sites");
@@ -608,6 +627,8 @@ class PowerDiagram {
     }
   }
 
+  /// update()'s first part: the triangulation repaired, or rebuilt.
+  void triangulate();
   void compute_measures() {
     const Index n = size();
     cell_measures_.resize(n);
@@ -841,7 +862,8 @@ class PowerDiagram {
   LargeVector<Index> incidence_begin_, incidence_;
   LargeVector<std::uint64_t> crossed_;  // add_ghosts: planes crossed by each cell
   LargeVector<Point> centers_;          // D <= 3: weighted circumcenter of cells_.cells[c]
-  bool centers_current_ = false;        // centers_ match cells_ and the weights (reset where they change)
+  bool centers_current_ = false;
+  bool measures_pending_ = false;  // update_unless_hidden() skipped the measures        // centers_ match cells_ and the weights (reset where they change)
   std::vector<std::vector<FacetType>> chunk_facets_;  // compute_measures: facets per chunk of sites
   LargeVector<CellMeasures> cell_measures_;           // compute_measures: per internal index
   // results
@@ -854,6 +876,30 @@ class PowerDiagram {
 
 template <int D, class Traits>
 void PowerDiagram<D, Traits>::update() {
+  triangulate();
+  compute_measures();
+}
+
+template <int D, class Traits>
+bool PowerDiagram<D, Traits>::update_unless_hidden() {
+  triangulate();
+  const Index n = size();
+  bool polygon = false;
+  if constexpr (D == 2) polygon = std::holds_alternative<Polygon2>(domain_);
+  const bool hidden = std::find(cells_.present.begin(), cells_.present.begin() + n, 0) != cells_.present.begin() + n;
+  if (!hidden || polygon) {
+    compute_measures();  // Polygon2's clipping may hide more sites
+    return std::find(hidden_.begin(), hidden_.end(), 1) == hidden_.end();
+  }
+  hidden_.resize(n);  // as compute_measures sets them: a site without triangles has no cell
+  for (Index k = 0; k < n; ++k) hidden_[order_[k]] = !cells_.present[k];
+  measures_pending_ = true;
+  return false;
+}
+
+template <int D, class Traits>
+void PowerDiagram<D, Traits>::triangulate() {
+  measures_pending_ = false;  // set again by update_unless_hidden
   if (repair_triangulation()) {
     ++repaired_updates_;
   } else {
@@ -866,7 +912,6 @@ void PowerDiagram<D, Traits>::update() {
     build_triangulation();
   }
   sites_changed_ = false;
-  compute_measures();
 }
 
 }  // namespace pdm

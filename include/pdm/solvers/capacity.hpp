@@ -326,18 +326,32 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
 
   std::vector<Scalar> w(n);
   for (Index i = 0; i < n; ++i) w[i] = options.start_from_zero ? Scalar(0) : Scalar(c.weight(i));
-  auto update = [&](const std::vector<Scalar>& weights) {
+  // An update of the complex; `trial`: a line-search trial, where a hidden
+  // site has mass 0 < eps0 and the trial fails whatever the measures say, so
+  // it is rejected before measuring them (and a complex with
+  // update_unless_hidden() does not even measure its cells).
+  enum class Update { failed, hidden, built };
+  auto update = [&](const std::vector<Scalar>& weights, bool trial = false) {
     watch.lap();
     ++result.diagram_updates;
+    Update outcome = Update::built;
     try {
       c.set_weights(std::span<const Scalar>(weights));
-      c.update();
+      if constexpr (requires { { c.update_unless_hidden() } -> std::same_as<bool>; }) {
+        if (!trial)
+          c.update();
+        else if (!c.update_unless_hidden())
+          outcome = Update::hidden;
+      } else {
+        c.update();
+        if (trial && detail::hidden_site_count(c) > 0) outcome = Update::hidden;
+      }
     } catch (const numerical_error&) {  // e.g. weights too spread for a periodic diagram
-      result.timings.update += watch.lap();
-      return false;
+      outcome = Update::failed;
     }
     result.timings.update += watch.lap();
-    return true;
+    if (outcome == Update::hidden) ++result.trials_with_hidden_sites;
+    return outcome;
   };
   const MeasureParts parts = normalized(state.measures.parts | capacity_parts);
   auto measure_now = [&]() {
@@ -346,7 +360,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     result.timings.measure += watch.lap();
     return mm;
   };
-  if (options.start_from_zero && !update(w))
+  if (options.start_from_zero && update(w) == Update::failed)
     throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
   auto& m = state.measures;
   if (options.start_from_zero || m.size() != n || !has(m.parts, capacity_parts)) m = measure_now();
@@ -468,13 +482,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       auto next_t = [&](Scalar x) { return x == 1 && 4 * last_step < Scalar(0.5) ? 4 * last_step : x / 2; };
       for (int halving = 0; halving <= options.max_halvings; ++halving, t = next_t(t)) {
         for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * step[i];
-        if (!update(w)) continue;
-        // A hidden site has mass 0 < eps0: the trial fails whatever the
-        // measures say, so it is rejected before measuring them.
-        if (detail::hidden_site_count(c) > 0) {
-          ++result.trials_with_hidden_sites;
-          continue;
-        }
+        if (update(w, /*trial=*/true) != Update::built) continue;
         mm = measure_now();
         add_floor(mm, floor);
         const Scalar trial = residual_norm(mm.mass, tgt);
@@ -491,7 +499,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       }
       if (!accepted) {
         w = w0;
-        if (!update(w)) throw numerical_error("solve_capacities: cannot rebuild the complex at accepted weights");
+        if (update(w) == Update::failed) throw numerical_error("solve_capacities: cannot rebuild the complex at accepted weights");
         mm = measure_now();
         return Outcome::stalled;
       }
@@ -528,7 +536,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     if (!zero) {
       std::fill(w.begin(), w.end(), Scalar(0));
       ++result.zero_weight_restarts;
-      if (!update(w)) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
+      if (update(w) == Update::failed) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
       m = measure_now();
     }
   }
@@ -551,7 +559,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     if (std::any_of(w.begin(), w.end(), [](Scalar x) { return x != 0; }) && min_mass(m.mass) <= 0) {
       std::fill(w.begin(), w.end(), Scalar(0));
       ++result.zero_weight_restarts;
-      if (!update(w)) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
+      if (update(w) == Update::failed) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
       m = measure_now();
     }
     uniform_parts();
@@ -572,7 +580,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
                                                                " continuation stages on rho + eps)");
       if (plain == Outcome::out_of_iterations) break;
       w = saved;
-      if (!update(w)) throw numerical_error("solve_capacities: cannot rebuild the complex at accepted weights");
+      if (update(w) == Update::failed) throw numerical_error("solve_capacities: cannot rebuild the complex at accepted weights");
       remeasure();
     }
     return finish(false, "no convergence: some cells cannot reach their targets (zero-density regions or a "
