@@ -862,8 +862,8 @@ class PowerDiagram {
   LargeVector<Index> incidence_begin_, incidence_;
   LargeVector<std::uint64_t> crossed_;  // add_ghosts: planes crossed by each cell
   LargeVector<Point> centers_;          // D <= 3: weighted circumcenter of cells_.cells[c]
-  bool centers_current_ = false;
-  bool measures_pending_ = false;  // update_unless_hidden() skipped the measures        // centers_ match cells_ and the weights (reset where they change)
+  bool centers_current_ = false;        // centers_ match cells_ and the weights (reset where they change)
+  bool measures_pending_ = false;       // update_unless_hidden() skipped the measures
   std::vector<std::vector<FacetType>> chunk_facets_;  // compute_measures: facets per chunk of sites
   LargeVector<CellMeasures> cell_measures_;           // compute_measures: per internal index
   // results
