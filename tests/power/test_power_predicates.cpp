@@ -33,14 +33,18 @@ CGAL::Oriented_side exact_side(const WP& p, const WP& q, const WP& r, const WP& 
   return CGAL::Oriented_side(CGAL::sign(det));
 }
 
-/// The determinant's sign evaluated naively in double: what the filter must not return unchecked.
-CGAL::Oriented_side naive_side(const WP& p, const WP& q, const WP& r, const WP& t) {
+/// The determinant evaluated naively in double.
+double naive_determinant(const WP& p, const WP& q, const WP& r, const WP& t) {
   auto row = [&](const WP& a) {
     const double x = a.x() - t.x(), y = a.y() - t.y();
     return std::array<double, 3>{x, y, (x * x + y * y) + (t.weight() - a.weight())};
   };
   const auto a = row(p), b = row(q), c = row(r);
-  return CGAL::Oriented_side(CGAL::sign(CGAL::determinant(a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2])));
+  return CGAL::determinant(a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]);
+}
+/// Its sign: what the filter must not return unchecked.
+CGAL::Oriented_side naive_side(const WP& p, const WP& q, const WP& r, const WP& t) {
+  return CGAL::Oriented_side(CGAL::sign(naive_determinant(p, q, r, t)));
 }
 
 WP scaled(const WP& a, int k) {
@@ -74,13 +78,7 @@ TEST(PowerPredicates, AgreeWithExactArithmeticOnRandomAndNearDegenerateInput) {
         // orientation of p, q, r.
         const double o = CGAL::determinant(v[1].x() - v[0].x(), v[1].y() - v[0].y(), v[2].x() - v[0].x(),
                                            v[2].y() - v[0].y());
-        const double det = CGAL::to_double(
-            CGAL::determinant(v[0].x() - v[3].x(), v[0].y() - v[3].y(),
-                              CGAL::square(v[0].x() - v[3].x()) + CGAL::square(v[0].y() - v[3].y()) - v[0].weight(),
-                              v[1].x() - v[3].x(), v[1].y() - v[3].y(),
-                              CGAL::square(v[1].x() - v[3].x()) + CGAL::square(v[1].y() - v[3].y()) - v[1].weight(),
-                              v[2].x() - v[3].x(), v[2].y() - v[3].y(),
-                              CGAL::square(v[2].x() - v[3].x()) + CGAL::square(v[2].y() - v[3].y()) - v[2].weight()));
+        const double det = naive_determinant(v[0], v[1], v[2], WP(v[3].point(), 0));
         v[3] = WP(v[3].point(), -det / o);
       } else if (trial % 4 == 2) {
         // Four points on a circle of the integer grid (3-4-5 triangles) with
@@ -120,10 +118,6 @@ TEST(PowerPredicates, LargeWeightsAndCoincidentCoordinates) {
     EXPECT_EQ(filtered(v[0], v[1], v[2], v[3]), exact_side(v[0], v[1], v[2], v[3])) << "trial " << trial;
   }
 }
-
-}  // namespace
-
-namespace {
 
 /// The faces of CGAL's regular triangulation of `sites` with traits K, in
 /// CGAL's storage order, as insertion indices.

@@ -232,7 +232,8 @@ TEST(PowerRepair, CoincidingSitesAreRejectedAndFarMovesRebuild) {
 
 namespace {
 
-/// update_unless_hidden() along a walk of weight perturbations: the same
+/// update_unless_hidden() through a sequence of random weights, each state
+/// repaired from the last: the same
 /// hidden flags as a fresh build, measures only when no site is hidden (then
 /// bit for bit those of a twin diagram updated with update() along the same
 /// walk), accessors that throw in between, and update() that brings every
