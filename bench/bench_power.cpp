@@ -3,6 +3,10 @@
 //                     spatially sorted range insertion with info, as pdm does);
 //   CGAL_RT3_parallel the same with CGAL's parallel insertion (Parallel_tag +
 //                     lock grid), the second argument is the thread count;
+//   CGAL_RT3_cells    the insertion plus one read of its result: every finite
+//                     cell's four vertices and four neighbours (numbered by
+//                     cell info), the least any computation of the power
+//                     cells from CGAL's triangulation reads (pdm's 3D floor);
 //   pdm_PowerDiagram  pdm's full clipped diagram with all measures (V_i, b_i,
 //                     second moments, A_ij, b_ij, l_ij, boundary parts), built
 //                     from scratch (constructor, site validation included);
@@ -24,7 +28,10 @@
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <array>
 
 #include <chrono>
 #include <cmath>
@@ -144,6 +151,38 @@ void CGAL_RT3_parallel(benchmark::State& state) {
     }
     state.SetIterationTime(seconds_since(t0));
   }
+  state.counters["sites/s"] = benchmark::Counter(double(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+using Cb3i = CGAL::Triangulation_cell_base_with_info_3<pdm::Index, K, CGAL::Regular_triangulation_cell_base_3<K>>;
+using RT3i = CGAL::Regular_triangulation_3<K, CGAL::Triangulation_data_structure_3<Vb3, Cb3i, CGAL::Sequential_tag>>;
+
+void CGAL_RT3_cells(benchmark::State& state) {
+  const auto& s = sites<3>(state.range(0));
+  std::size_t cell_count = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    {
+      auto wp = weighted_points_3<RT3i>(s);
+      RT3i rt;
+      rt.insert(wp.begin(), wp.end());
+      pdm::Index next = 0;
+      for (auto c : rt.all_cell_handles()) c->info() = rt.is_infinite(c) ? -1 : next++;
+      std::vector<std::array<pdm::Index, 4>> cells, adjacent;
+      cells.reserve(std::size_t(next));
+      adjacent.reserve(std::size_t(next));
+      for (auto c : rt.finite_cell_handles()) {
+        cells.push_back({c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()});
+        adjacent.push_back({c->neighbor(0)->info(), c->neighbor(1)->info(), c->neighbor(2)->info(),
+                            c->neighbor(3)->info()});
+      }
+      cell_count = cells.size();
+      benchmark::DoNotOptimize(cells.data());
+      benchmark::DoNotOptimize(adjacent.data());
+    }
+    state.SetIterationTime(seconds_since(t0));
+  }
+  state.counters["cells"] = double(cell_count);
   state.counters["sites/s"] = benchmark::Counter(double(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
 }
 
@@ -331,6 +370,7 @@ void two(benchmark::internal::Benchmark* b) { sizes(b, true); }
 BENCHMARK(CGAL_RT2)->Apply(one);
 BENCHMARK(pdm_PowerDiagram<2>)->Apply(two);
 BENCHMARK(CGAL_RT3)->Apply(one);
+BENCHMARK(CGAL_RT3_cells)->Apply(one);
 BENCHMARK(CGAL_RT3_parallel)->Args({100000, 2})->Args({1000000, 2})->Unit(benchmark::kMillisecond)->UseManualTime();
 BENCHMARK(pdm_PowerDiagram<3>)->Apply(two);
 #ifdef PDM_BENCH_HAVE_VORO
