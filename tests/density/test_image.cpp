@@ -214,29 +214,6 @@ TEST(ImageDensity, ExactAgainstBruteForceClipping) {
   EXPECT_GT(checked, 60);
 }
 
-TEST(ImageDensity, MassOnlyPartsIntegrateTheSameMassesBitForBit) {
-  // A capacity step asks for V^ρ and A^ρ only: the integrator then skips the
-  // moments, and must produce the masses of a full integration exactly (box
-  // and torus, zero pixels; the full masses are checked by brute force above).
-  const auto img = random_image(13, 9, 41);
-  pdm::PointList<2> q = pdm_test::random_sites<2>(60, 42);
-  for (auto& p : q) p = P2(13 * p[0], 9 * p[1]);
-  pdm::PowerDiagram<2> box(img.rectangle(), q, pdm_test::random_weights(60, 0.5, 43));
-  pdm::PowerDiagram<2> torus(pdm::PeriodicBox<2>(img.lower(), img.upper()), q, pdm_test::random_weights(60, 0.5, 44));
-  for (const auto* pd : {&box, &torus}) {
-    const auto all = pdm::measure(*pd, img, pdm::MeasureParts::all);
-    for (const auto parts : {pdm::MeasureParts::mass, pdm::capacity_parts}) {
-      const auto m = pdm::measure(*pd, img, parts);
-      EXPECT_TRUE(m.centroid.empty() && m.facet_centroid.empty());
-      for (Index i = 0; i < pd->size(); ++i) EXPECT_EQ(m.mass[i], all.mass[i]) << "cell " << i;
-      if (parts == pdm::capacity_parts) {
-        ASSERT_EQ(m.facet_mass.size(), all.facet_mass.size());
-        for (std::size_t k = 0; k < m.facet_mass.size(); ++k) EXPECT_EQ(m.facet_mass[k], all.facet_mass[k]) << k;
-      }
-    }
-  }
-}
-
 TEST(ImageDensity, ExactOnAnOffsetImageWithOblongPixels) {
   // Far from the origin, pixels 0.7 x 1.3: integration relative to each site.
   const auto img = random_image(11, 7, 21).placed(P2(100, -50), P2(100 + 11 * 0.7, -50 + 7 * 1.3));

@@ -167,11 +167,8 @@ inline double segment_value(const ImageGrid& grid, const Vec<2>& a, const Vec<2>
 class BoundaryIntegrator {
  public:
   /// Starts a cell: the band antiderivatives over the bounding box of `poly`.
-  /// Without `moments` only the mass is integrated (G_0 alone: what a
-  /// capacity step needs), by the same operations as with them.
-  void start(const ImageGrid& grid, const std::vector<Vec<2>>& poly, bool moments = true) {
+  void start(const ImageGrid& grid, const std::vector<Vec<2>>& poly) {
     cell_ = PolygonIntegrals{};
-    moments_ = moments;
     double xmin = poly[0][0], xmax = poly[0][0], ymin = poly[0][1], ymax = poly[0][1];
     double area2 = 0;
     for (std::size_t k = 0; k < poly.size(); ++k) {
@@ -195,8 +192,7 @@ class BoundaryIntegrator {
     lines_.resize(3 * std::size_t(columns_ + 1));
     for (long j = 0; j <= columns_; ++j) {
       const double x = grid.line(0, c0_ + j);
-      lines_[3 * j] = x;
-      if (moments) lines_[3 * j + 1] = x * x, lines_[3 * j + 2] = x * x * x;
+      lines_[3 * j] = x, lines_[3 * j + 1] = x * x, lines_[3 * j + 2] = x * x * x;
     }
     const std::size_t stride = 3 * std::size_t(columns_ + 1);
     prefix_.resize(std::size_t(b1_ - b0_ + 1) * stride);
@@ -210,7 +206,6 @@ class BoundaryIntegrator {
         const double* x0 = &lines_[3 * j];
         const double* x1 = x0 + 3;
         s[3 * j + 3] = s[3 * j] + v * (x1[0] - x0[0]);
-        if (!moments) continue;
         s[3 * j + 4] = s[3 * j + 1] + v * (x1[1] - x0[1]) / 2;
         s[3 * j + 5] = s[3 * j + 2] + v * (x1[2] - x0[2]) / 3;
       }
@@ -218,10 +213,8 @@ class BoundaryIntegrator {
   }
 
   /// Adds the edge a -> b of the cell; with `segment`, also its integrals
-  /// along the edge (ρ on a pixel edge: the mean of the two pixels): the mass,
-  /// and with `segment_moments` the first and second moments.
-  void edge(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& b, SegmentIntegrals* segment,
-            bool segment_moments = true) {
+  /// along the edge (ρ on a pixel edge: the mean of the two pixels).
+  void edge(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& b, SegmentIntegrals* segment) {
     const Vec<2> d = b - a;
     const bool green = d[1] != 0 && columns_ > 0;
     if (!green && !segment) return;
@@ -251,9 +244,8 @@ class BoundaryIntegrator {
       const double rho = segment_value(grid, a, d, band, column);
       if (rho == 0) continue;
       const double l = rho * len * (t1 - t0);
-      segment->mass += l;
-      if (!segment_moments) continue;
       const Vec<2> piece = (t1 - t0) * d;
+      segment->mass += l;
       segment->moment += l * mid;
       segment->second += l * (mid * mid.transpose() + piece * piece.transpose() / 12);
     }
@@ -275,15 +267,6 @@ class BoundaryIntegrator {
     const double* r = &rho_[std::size_t(b - b0_) * columns_];
     const Vec<2>* pts[3] = {&p0, &mid, &p1};
     constexpr double ws[3] = {1, 4, 1};
-    if (!moments_) {  // G_0 only, as below
-      double g0 = 0;
-      for (int q = 0; q < 3; ++q) {
-        const double x = (*pts[q])[0];
-        g0 += ws[q] * (j < 0 ? 0 : j >= columns_ ? s[3 * columns_] : s[3 * j] + r[j] * (x - lines_[3 * j]));
-      }
-      cell_.mass += (p1[1] - p0[1]) / 6 * g0;
-      return;
-    }
     double g0 = 0, g1 = 0, gy = 0, g2 = 0;
     for (int q = 0; q < 3; ++q) {
       const double x = (*pts[q])[0], y = (*pts[q])[1];
@@ -310,7 +293,6 @@ class BoundaryIntegrator {
   }
 
   PolygonIntegrals cell_;
-  bool moments_ = true;  // integrate ρx, ρ|x|² too (start)
   int sign_ = 1;
   long b0_ = 0, b1_ = -1, c0_ = 0, c1_ = -1, columns_ = 0;
   std::vector<double> lines_;   // X_j, X_j², X_j³ for the column lines c0 .. c1 + 1
@@ -383,12 +365,12 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
     if (poly.size() < 3) return;
     for (auto& p : poly) p -= qi;
     const detail::ImageGrid grid{image, periodic, qi};
-    integrator.start(grid, poly, moments);
+    integrator.start(grid, poly);
     for (std::size_t k = 0; k < poly.size(); ++k) {
       const auto hit = want_facets ? locate->locate_extended(c, slot, labels[k]) : FacetLocator<2, double>::Hit{};
       const bool owned = hit.facet >= 0 && hit.owner;  // else ∂Ω, or integrated by the owner
       SegmentIntegrals seg;
-      integrator.edge(grid, poly[k], poly[(k + 1) % poly.size()], owned ? &seg : nullptr, facet_moments);
+      integrator.edge(grid, poly[k], poly[(k + 1) % poly.size()], owned ? &seg : nullptr);
       if (!owned) continue;
       m.facet_mass[hit.facet] += seg.mass;
       if (facet_moments) m.facet_centroid[hit.facet] += seg.moment;  // ∫ρ(x - q_i), finished below
