@@ -32,7 +32,6 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <array>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
