@@ -19,6 +19,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <vector>
 
@@ -72,12 +73,21 @@ Index cell_slot(const C& c, Index i) {
   else
     return i;
 }
+/// The cell at position `slot` of that order.
+template <Complex C>
+Index slot_site(const C& c, Index slot) {
+  if constexpr (requires { c.spatial_order(); })
+    return c.spatial_order()[std::size_t(slot)];
+  else
+    return slot;
+}
 }  // namespace detail
 
 /// Facet lookup by (cell, neighbour across, periodic shift). A cell is named
-/// by its slot (detail::for_each_cell, detail::cell_slot): the facets of the
-/// cells are stored in the order a loop over the cells visits them. Refers to
-/// the complex's facets: valid until the complex is updated.
+/// by its slot (detail::for_each_cell, detail::cell_slot). Each cell keeps the
+/// facets it owns (facets[k].i is its site); a facet seen from its other cell
+/// is found among the owned facets of the cell across. Refers to the
+/// complex's facets: valid until the complex is updated.
 template <int D, class Scalar = double>
 class FacetLocator {
  public:
@@ -90,67 +100,99 @@ class FacetLocator {
   template <Complex C>
   explicit FacetLocator(const C& c) : facets_(c.facets()) {
     const Index n = c.size();
-    begin_.assign(n + 1, 0);
-    // by the slots of both cells of every facet (the facets of a diagram come
-    // in its spatial order, so these writes are nearly sequential)
-    for (const auto& f : facets_)
-      ++begin_[detail::cell_slot(c, f.i) + 1], ++begin_[detail::cell_slot(c, f.j) + 1];  // a periodic self-facet: twice
+    const std::size_t f = facets_.size();
+    constexpr std::size_t grain = 16384;
+    auto owner_slot = [&](std::size_t k) { return detail::cell_slot(c, facets_[k].i); };
+    begin_.resize(std::size_t(n) + 1);
+    // A diagram lists its facets by owner in its spatial order: then a cell's
+    // owned facets are the range begin_[slot] .. begin_[slot + 1] of c.facets(),
+    // found where the owner slot changes (in parallel, each entry written once).
+    std::atomic<bool> sorted = true, shifted = false;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, f + 1, grain), [&](const auto& r) {
+      bool any_shift = false, in_order = true;
+      for (std::size_t k = r.begin(); k != r.end() && in_order; ++k) {
+        const Index from = k == 0 ? -1 : owner_slot(k - 1), to = k == f ? n : owner_slot(k);
+        in_order = from <= to;
+        for (Index slot = from + 1; slot <= to && in_order; ++slot) begin_[std::size_t(slot)] = Index(k);
+        if (k < f) any_shift = any_shift || facets_[k].shift != Point::Zero();
+      }
+      if (!in_order) sorted.store(false, std::memory_order_relaxed);
+      if (any_shift) shifted.store(true, std::memory_order_relaxed);
+    });
+    shifted_ = shifted.load();
+    if (sorted.load()) return;
+    // Other complexes: the facet ids by owner slot (a stable counting sort).
+    std::fill(begin_.begin(), begin_.end(), Index(0));
+    for (std::size_t k = 0; k < f; ++k) ++begin_[std::size_t(owner_slot(k)) + 1];
     for (Index i = 0; i < n; ++i) begin_[i + 1] += begin_[i];
-    sides_.resize(std::size_t(begin_[n]));  // fresh memory on huge pages: few page faults
+    owned_.resize(f);
     std::vector<Index> fill(begin_.begin(), begin_.end() - 1);
-    for (Index k = 0; k < Index(facets_.size()); ++k) {
-      const auto& f = facets_[k];
-      shifted_ = shifted_ || f.shift != Point::Zero();
-      sides_[std::size_t(fill[detail::cell_slot(c, f.i)]++)] = {f.j, 2 * k + 1};
-      sides_[std::size_t(fill[detail::cell_slot(c, f.j)]++)] = {f.i, 2 * k};
-    }
-  }
-
-  /// The facet of the cell at `slot` towards real site o seen at q_o + shift
-  /// (in the cell's frame).
-  Hit locate(Index slot, Index o, const Point& shift) const {
-    Hit best;
-    Scalar best_d = std::numeric_limits<Scalar>::infinity();
-    for (Index k = begin_[slot]; k < begin_[slot + 1]; ++k) {
-      const Side& s = sides_[k];
-      if (s.other != o) continue;
-      const Index facet = s.facet_owner / 2;
-      const bool owner = s.facet_owner % 2;
-      if (!shifted_) return {facet, owner};  // one facet per neighbour
-      const Point& f = facets_[std::size_t(facet)].shift;  // q_o's copy across is at q_o ± f
-      const Scalar d = (owner ? Point(f - shift) : Point(-f - shift)).squaredNorm();
-      if (d < best_d) best_d = d, best = {facet, owner};
-    }
-    return best;
+    for (std::size_t k = 0; k < f; ++k) owned_[std::size_t(fill[std::size_t(owner_slot(k))]++)] = Index(k);
   }
 
   /// For extended index g of complex c seen from the cell at `slot`: the
   /// facet it bounds.
   template <SimplicialCells C>
   Hit locate_extended(const C& c, Index slot, Index g) const {
-    if (g < c.size()) return locate(slot, g, Point::Zero());
+    if (g < c.size()) return locate(c, slot, g, Point::Zero());
     const Index o = c.ghost_origin(g);
     if (o < 0) return {};
-    return locate(slot, o, Point(c.extended_point(g) - c.site(o)));
+    return locate(c, slot, o, Point(c.extended_point(g) - c.site(o)));
+  }
+
+  /// The facet locate_extended finds if this cell owns it, else -1 (what the
+  /// measures integrate from each cell). Without periodic copies, a search of
+  /// the cell's own facets only.
+  template <SimplicialCells C>
+  Index owned_extended(const C& c, Index slot, Index g) const {
+    if (!shifted_ && g < c.size()) {
+      for (Index r = begin_[slot]; r < begin_[slot + 1]; ++r)
+        if (facets_[std::size_t(owned(r))].j == g) return owned(r);
+      return -1;
+    }
+    const Hit hit = locate_extended(c, slot, g);
+    return hit.owner ? hit.facet : -1;
+  }
+
+  /// The facet of the cell at `slot` towards real site o seen at q_o + shift
+  /// (in the cell's frame): one owned by this cell towards o, or one owned by
+  /// o's cell towards this one; with periodic copies, the one whose shift
+  /// (+f owned, -f across) is nearest.
+  template <Complex C>
+  Hit locate(const C& c, Index slot, Index o, const Point& shift) const {
+    Hit best;
+    Scalar best_d = std::numeric_limits<Scalar>::infinity();
+    for (Index r = begin_[slot]; r < begin_[slot + 1]; ++r) {
+      const Index k = owned(r);
+      if (facets_[std::size_t(k)].j != o) continue;
+      if (!shifted_) return {k, true};  // one facet per neighbour
+      const Scalar d = (facets_[std::size_t(k)].shift - shift).squaredNorm();
+      if (d < best_d) best_d = d, best = {k, true};
+    }
+    const Index self = detail::slot_site(c, slot), across = detail::cell_slot(c, o);
+    for (Index r = begin_[across]; r < begin_[across + 1]; ++r) {
+      const Index k = owned(r);
+      if (facets_[std::size_t(k)].j != self) continue;
+      if (!shifted_) return {k, false};
+      const Scalar d = (facets_[std::size_t(k)].shift + shift).squaredNorm();
+      if (d < best_d) best_d = d, best = {k, false};
+    }
+    return best;
   }
 
   /// f(k) for each facet k that the cell at `slot` owns (facets[k].i is that
   /// cell), in facet order.
   template <class F>
   void for_each_owned(Index slot, F&& f) const {
-    for (Index k = begin_[slot]; k < begin_[slot + 1]; ++k)
-      if (sides_[k].facet_owner % 2) f(sides_[k].facet_owner / 2);
+    for (Index r = begin_[slot]; r < begin_[slot + 1]; ++r) f(owned(r));
   }
 
  private:
-  struct Side {          // a facet seen from one of its two cells (16 bytes: one cache line holds a cell's)
-    Index other;         ///< the cell across
-    Index facet_owner;   ///< 2 · (index into c.facets()) + (this cell is facets[facet].i)
-  };
+  Index owned(Index r) const { return owned_.empty() ? r : owned_[std::size_t(r)]; }
   std::span<const Facet<D, Scalar>> facets_;  // valid until the complex is updated
-  std::vector<Index> begin_;
-  bool shifted_ = false;  // some facet joins periodic copies: a neighbour may be across several facets
-  LargeVector<Side> sides_;  // per cell, contiguous: one cache line or two per lookup
+  LargeVector<Index> begin_;   // per slot, its owned facets: owned(begin_[slot] .. begin_[slot + 1] - 1)
+  LargeVector<Index> owned_;   // facet ids by owner slot; empty when c.facets() already comes so
+  bool shifted_ = false;       // some facet joins periodic copies: a neighbour may be across several facets
 };
 
 }  // namespace pdm

@@ -118,15 +118,15 @@ DensityMeasures<C::dimension, typename C::Scalar> measure(const C& c,
       if (!want_facets) return;
       const Scalar a = flag.facet_measure();
       if (a == 0) return;
-      const auto hit = locate->locate_extended(c, slot, flag.neighbour);
-      if (hit.facet < 0 || !hit.owner) return;
+      const Index facet = locate->owned_extended(c, slot, flag.neighbour);
+      if (facet < 0) return;
       for (std::size_t q = 0; q < fr.size(); ++q) {
         Point y = Point::Zero();
         for (int k = 0; k < D; ++k) y += fr.barycentric[q * D + k] * (flag.p[k + 1] - qi);
         const Scalar r = a * fr.weights[q] * eval(Point(qi + y));
-        m.facet_mass[hit.facet] += r;
-        if (facet_moments) facet_moment[hit.facet] += r * y;
-        if (covariance) m.facet_covariance[hit.facet] += r * y * y.transpose();
+        m.facet_mass[facet] += r;
+        if (facet_moments) facet_moment[facet] += r * y;
+        if (covariance) m.facet_covariance[facet] += r * y * y.transpose();
       }
     });
     m.mass[i] = mass;

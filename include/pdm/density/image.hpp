@@ -367,14 +367,14 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
     const detail::ImageGrid grid{image, periodic, qi};
     integrator.start(grid, poly);
     for (std::size_t k = 0; k < poly.size(); ++k) {
-      const auto hit = want_facets ? locate->locate_extended(c, slot, labels[k]) : FacetLocator<2, double>::Hit{};
-      const bool owned = hit.facet >= 0 && hit.owner;  // else ∂Ω, or integrated by the owner
+      const Index facet = want_facets ? locate->owned_extended(c, slot, labels[k]) : -1;
+      const bool owned = facet >= 0;  // else ∂Ω, or integrated by the owner
       SegmentIntegrals seg;
       integrator.edge(grid, poly[k], poly[(k + 1) % poly.size()], owned ? &seg : nullptr);
       if (!owned) continue;
-      m.facet_mass[hit.facet] += seg.mass;
-      if (facet_moments) m.facet_centroid[hit.facet] += seg.moment;  // ∫ρ(x - q_i), finished below
-      if (covariance) m.facet_covariance[hit.facet] += seg.second;
+      m.facet_mass[facet] += seg.mass;
+      if (facet_moments) m.facet_centroid[facet] += seg.moment;  // ∫ρ(x - q_i), finished below
+      if (covariance) m.facet_covariance[facet] += seg.second;
     }
     const PolygonIntegrals cell = integrator.cell();
     m.mass[i] = cell.mass;
@@ -385,17 +385,19 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
   });
   if (facet_moments) {
     // Raw moments about the owner's site -> centroids, covariances about them.
-    for (std::size_t k = 0; k < facets.size(); ++k) {
-      const double a = m.facet_mass[k];
-      const Point raw = m.facet_centroid[k];
-      if (!(a > 0) || !is_finite(raw)) {
-        m.facet_centroid[k] = Point::Constant(std::numeric_limits<double>::quiet_NaN());
-        continue;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, facets.size(), 16384), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        const double a = m.facet_mass[k];
+        const Point raw = m.facet_centroid[k];
+        if (!(a > 0) || !is_finite(raw)) {
+          m.facet_centroid[k] = Point::Constant(std::numeric_limits<double>::quiet_NaN());
+          continue;
+        }
+        const Point y = raw / a;
+        m.facet_centroid[k] = Point(c.site(facets[k].i)) + y;
+        if (covariance) m.facet_covariance[k] -= a * y * y.transpose();
       }
-      const Point y = raw / a;
-      m.facet_centroid[k] = Point(c.site(facets[k].i)) + y;
-      if (covariance) m.facet_covariance[k] -= a * y * y.transpose();
-    }
+    });
   }
   m.collect_zero_mass();
   return m;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pdm/core/concepts.hpp"
+#include "pdm/core/large_vector.hpp"
 
 namespace pdm {
 
@@ -42,12 +43,14 @@ struct DensityMeasures {
   using Point = Vec<D, Scalar>;
   using Matrix = Mat<D, Scalar>;
   MeasureParts parts = MeasureParts::mass;
-  std::vector<Scalar> mass;                 ///< V_i^ρ
-  PointList<D, Scalar> centroid;            ///< b_i^ρ; NaN where V_i^ρ = 0 (moments)
-  std::vector<Scalar> second_moment;        ///< ∫_{V_i} ρ |x - q_i|² (moments)
-  std::vector<Scalar> facet_mass;           ///< A_ij^ρ, parallel to c.facets() (facets)
-  PointList<D, Scalar> facet_centroid;      ///< b_ij^ρ in the frame of site i (facet_moments)
-  std::vector<Matrix, Eigen::aligned_allocator<Matrix>> facet_covariance;  ///< about b_ij^ρ
+  // LargeVector: a solver measures ~100 MB per call at 10^6 cells; on huge
+  // pages that fresh memory costs 1/512 of the page faults.
+  LargeVector<Scalar> mass;             ///< V_i^ρ
+  LargeVector<Point> centroid;          ///< b_i^ρ; NaN where V_i^ρ = 0 (moments)
+  LargeVector<Scalar> second_moment;    ///< ∫_{V_i} ρ |x - q_i|² (moments)
+  LargeVector<Scalar> facet_mass;       ///< A_ij^ρ, parallel to c.facets() (facets)
+  LargeVector<Point> facet_centroid;    ///< b_ij^ρ in the frame of site i (facet_moments)
+  LargeVector<Matrix> facet_covariance;  ///< about b_ij^ρ (facet_covariance)
   /// Cells whose mass is not positive (hidden sites, cells inside zero-density
   /// regions): reported here, never divided by (their centroid is NaN).
   std::vector<Index> zero_mass;

@@ -47,9 +47,9 @@ void uniform_facet_covariance(const C& c, DensityMeasures<C::dimension, typename
   for_each_cell(c, 64, [&](Index i, Index slot, NoScratch&) {
     const Point qi = c.site(i);
     c.for_each_cell_simplex(i, [&](const Flag<D, D, Scalar>& flag) {
-      const auto hit = locate.locate_extended(c, slot, flag.neighbour);
-      if (hit.facet < 0 || !hit.owner) return;
-      m.facet_covariance[hit.facet] += facet_piece_second_moment<D, D, Scalar>(flag, qi);
+      const Index facet = locate.owned_extended(c, slot, flag.neighbour);
+      if (facet < 0) return;
+      m.facet_covariance[facet] += facet_piece_second_moment<D, D, Scalar>(flag, qi);
     });
     locate.for_each_owned(slot, [&](Index k) {
       const Point d = facets[k].centroid - qi;

@@ -57,15 +57,15 @@ namespace detail {
 template <int D, class Scalar>
 struct FacetView {
   std::span<const Facet<D, Scalar>> facets;
-  const std::vector<Scalar>* mass = nullptr;             // A^ρ (null: A)
-  const PointList<D, Scalar>* centroid = nullptr;        // b^ρ (null: b)
-  Scalar area(std::size_t k) const { return mass ? (*mass)[k] : facets[k].area; }
-  const Vec<D, Scalar>& center(std::size_t k) const { return centroid ? (*centroid)[k] : facets[k].centroid; }
+  std::span<const Scalar> mass;             // A^ρ (empty: A)
+  std::span<const Vec<D, Scalar>> centroid;  // b^ρ (empty: b)
+  Scalar area(std::size_t k) const { return mass.empty() ? facets[k].area : mass[k]; }
+  const Vec<D, Scalar>& center(std::size_t k) const { return centroid.empty() ? facets[k].centroid : centroid[k]; }
 };
 
 template <Complex C>
 FacetView<C::dimension, typename C::Scalar> facet_view(const C& c) {
-  return {c.facets(), nullptr, nullptr};
+  return {c.facets(), {}, {}};
 }
 
 template <Complex C>
@@ -83,7 +83,9 @@ FacetView<C::dimension, typename C::Scalar> facet_view(const C& c,
   if (m.mass.size() != std::size_t(c.size()))
     throw invalid_input("operators: the density measures have " + std::to_string(m.mass.size()) + " masses for " +
                         std::to_string(c.size()) + " cells");
-  return {c.facets(), &m.facet_mass, need_centroids ? &m.facet_centroid : nullptr};
+  return {c.facets(), std::span<const typename C::Scalar>(m.facet_mass),
+          need_centroids ? std::span<const Vec<C::dimension, typename C::Scalar>>(m.facet_centroid)
+                         : std::span<const Vec<C::dimension, typename C::Scalar>>()};
 }
 
 inline void check_mask(std::span<const char> mask, Index n) {

@@ -401,17 +401,17 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   detail::GaugedSystem<Scalar>& system = state.system;
   Vector dw;
   std::vector<Scalar> w0(n), step(n);
-  auto max_error = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {
+  auto max_error = [&](std::span<const Scalar> mass, std::span<const Scalar> tgt) {
     Scalar e = 0;
     for (Index i = 0; i < n; ++i) e = std::max(e, std::abs(mass[i] - tgt[i]) / tgt[i]);
     return e;
   };
-  auto residual_norm = [&](const std::vector<Scalar>& mass, const std::vector<Scalar>& tgt) {
+  auto residual_norm = [&](std::span<const Scalar> mass, std::span<const Scalar> tgt) {
     Scalar s = 0;
     for (Index i = 0; i < n; ++i) s += (tgt[i] - mass[i]) * (tgt[i] - mass[i]);
     return std::sqrt(s);
   };
-  auto min_mass = [&](const std::vector<Scalar>& mass) { return *std::min_element(mass.begin(), mass.end()); };
+  auto min_mass = [&](std::span<const Scalar> mass) { return *std::min_element(mass.begin(), mass.end()); };
 
   // Measures of ρ + floor (floor = ερ̄), in place.
   auto add_floor = [&](DensityMeasures<C::dimension, Scalar>& mm, Scalar floor) {
