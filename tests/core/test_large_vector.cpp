@@ -1,6 +1,6 @@
 // LargeVector: large blocks are 2 MiB-aligned, and a freed block is reused by
 // the next allocation of the same rounded size (detail::LargeBlockCache), up
-// to the cache's limits; small vectors use the ordinary heap.
+// to the cache's limits; small vectors (the ordinary heap) behave as usual.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -63,7 +63,7 @@ TEST(LargeVector, TheCacheKeepsAtMostItsLimit) {
   EXPECT_EQ(cache.take(pdm::detail::large_rounded((std::size_t(1) << 30) + 1)), nullptr);
 }
 
-TEST(LargeVector, SmallVectorsUseTheHeap) {
+TEST(LargeVector, SmallVectorsKeepTheirContentsUpToTheThreshold) {
   pdm::LargeVector<int> v(100, 7);
   EXPECT_EQ(v[99], 7);
   v.resize(3 * mib / sizeof(int));  // still below the 4 MiB threshold

@@ -122,6 +122,8 @@ class FacetLocator {
     shifted_ = shifted.load();
     if (sorted.load()) return;
     // Other complexes: the facet ids by owner slot (a stable counting sort).
+    // The pass above may have stopped early: shifted_ from every facet.
+    shifted_ = std::any_of(facets_.begin(), facets_.end(), [](const auto& x) { return x.shift != Point::Zero(); });
     std::fill(begin_.begin(), begin_.end(), Index(0));
     for (std::size_t k = 0; k < f; ++k) ++begin_[std::size_t(owner_slot(k)) + 1];
     for (Index i = 0; i < n; ++i) begin_[i + 1] += begin_[i];
