@@ -14,7 +14,8 @@ inline std::function<void(const pdm::BlueNoiseProgress&)> progress_printer(bool 
   if (quiet) return {};
   return [](const pdm::BlueNoiseProgress& p) {
     std::cerr << "pdm: round " << p.round << ": " << p.position_steps << " position steps, gradient "
-              << format_number_short(p.gradient) << ", " << p.aliased << " aliased points, "
+              << format_number_short(p.gradient) << ", capacity error " << format_number_short(p.capacity_error)
+              << ", " << p.aliased << " aliased points, "
               << format_number_short(p.seconds) << " s elapsed\n";
   };
 }

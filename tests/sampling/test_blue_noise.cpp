@@ -53,6 +53,24 @@ TEST(BlueNoise, PeriodicUniform1024HasBlueNoiseStatistics) {
   EXPECT_NEAR(tail / ntail, 1.0, 0.2);
 }
 
+TEST(BlueNoise, RegularityIsTestedOnAccurateCapacities) {
+  // The inner solves stop at Algorithm 1's ‖V - m‖₂ <= 0.1 m; each round's
+  // regularity test must still see max_i |V_i - m| / m <= 0.1 / √n (with the
+  // 2-norm alone, aliased points went undetected). Seed 3 takes several rounds.
+  std::vector<pdm::BlueNoiseProgress> rounds;
+  pdm::BlueNoiseOptions o;
+  o.seed = 3;
+  o.progress = [&](const pdm::BlueNoiseProgress& p) { rounds.push_back(p); };
+  const auto r = pdm::blue_noise<2>(pdm::AnyDomain<2>(pdm::PeriodicBox<2>()), pdm::Uniform{}, 1024, o);
+  ASSERT_EQ(int(rounds.size()), r.rounds);
+  ASSERT_GE(r.rounds, 2);
+  for (const auto& p : rounds) {
+    EXPECT_GT(p.capacity_error, 0) << "round " << p.round;
+    EXPECT_LE(p.capacity_error, 0.1 / 32) << "round " << p.round;
+    EXPECT_EQ(p.aliased, r.aliased_per_round[std::size_t(p.round - 1)]);
+  }
+}
+
 TEST(BlueNoise, DeterministicForASeed) {
   const auto a = torus_1024(11), b = torus_1024(11);
   ASSERT_EQ(a.points.size(), b.points.size());

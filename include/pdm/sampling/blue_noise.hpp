@@ -7,11 +7,12 @@
 // and breaking (3.4.6) and restart.
 //
 // Thresholds (Algorithm 1, with m = |Ω|^ρ / n and h = (|Ω|/n)^{1/D}):
-//   capacities  ‖∇_w F^ρ‖ = ‖V^ρ - m‖ <= 0.1 m, enforced through the stronger
-//               max_i |V_i^ρ - m| / m <= 0.1 / √n (the 2-norm criterion alone,
-//               CapacityOptions::residual_tolerance = 0.1, saves ~15% of the
-//               Newton steps but leaves aliased points for the final solve:
-//               regularity is tested on the measures of the last inner solve);
+//   capacities  ‖∇_w F^ρ‖ = ‖V^ρ - m‖₂ <= 0.1 m in the inner solves
+//               (CapacityOptions::residual_tolerance); before each regularity
+//               test, one more solve to the stronger max_i |V_i^ρ - m| / m <=
+//               0.1 / √n, so that the test's second moments are those of
+//               accurate capacities (with the 2-norm alone it misses aliased
+//               points: 789 valence-6 cells of 1024 were left once);
 //   Lloyd       ‖∇_q F^ρ‖ <= 0.02 √n m h, then gradient descent to 0.01 √n m h
 //               (for ρ = 1 in 2D, √n m h = √(n m³)). The thesis writes 0.2 and
 //               0.1, reports ~5 Lloyd + ~10 descent steps and δ_X ∈ [0.71, 0.76];
@@ -45,12 +46,13 @@ struct BlueNoiseProgress {
   int position_steps = 0;        ///< Lloyd + gradient steps so far
   double gradient = 0;           ///< ‖∇_q F^ρ‖ / (√n m h) at the end of the round
   Index aliased = 0;             ///< aliased points found after the round
+  double capacity_error = 0;     ///< max_i |V_i^ρ - m| / m of the diagram the regularity test measured
   double seconds = 0;
 };
 
 struct BlueNoiseOptions {
   std::uint64_t seed = 1;
-  double capacity_tolerance = 0.1;    ///< ‖∇_w F‖ <= this · m
+  double capacity_tolerance = 0.1;    ///< inner solves: ‖∇_w F‖₂ <= this · m (Algorithm 1)
   double lloyd_tolerance = 0.02;      ///< Lloyd until ‖∇_q F‖ <= this · √n m h
   double gradient_tolerance = 0.01;   ///< gradient descent until <= this · √n m h
   double regularity_threshold = 0.25e-3;  ///< τ / m²
@@ -105,13 +107,28 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   co.gradient_tolerance = o.gradient_tolerance;
   co.lloyd_tolerance = o.lloyd_tolerance;
   co.max_iterations = o.max_iterations;
+  co.capacity.residual_tolerance = o.capacity_tolerance;
+  // max-norm form of the same bound: implies the 2-norm one, so it stops
+  // nothing earlier, but sets the inexact Newton steps' linear tolerance
   co.capacity.tolerance = o.capacity_tolerance / std::sqrt(double(n));
   co.capacity.throw_on_failure = true;
+  CapacityOptions strict = co.capacity;  // before the regularity tests
+  strict.residual_tolerance = 0;
+  const std::vector<double> targets(n, m);
 
   // One state for every capacity solve: each round starts from the last
   // factor, and the measures of a round's end serve the regularity test and
   // the final solve.
   CapacityState<D, double> capacity;
+  auto count = [&](const CapacityResult& r) {
+    result.capacity_iterations += r.iterations;
+    result.factorizations += r.factorizations;
+    result.cg_iterations += r.cg_iterations;
+    result.capacity_restarts += r.zero_weight_restarts;
+    result.capacity_trials_with_hidden_sites += r.trials_with_hidden_sites;
+    result.seconds_capacity += r.seconds_total;
+    result.timings += r.timings;
+  };
   for (int round = 0;; ++round) {
     const auto cr = centroidal(pd, density, co, capacity);
     result.rounds = round + 1;
@@ -126,13 +143,16 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
     result.timings += cr.timings;
     result.converged = cr.converged;
     result.message = cr.message;
+    const auto sr = solve_capacities(pd, std::span<const double>(targets), density, strict, capacity);
+    count(sr);
     // Regularity detection (3.4.6) on the local transport costs T_i.
     const auto scores = regularity_scores(pd, std::span<const double>(capacity.measures.second_moment));
     const auto aliased = aliased_sites(pd, std::span<const double>(scores), tau);
     result.aliased_per_round.push_back(Index(aliased.size()));
     if (o.progress)
       o.progress({round + 1, result.position_steps, cr.gradient_history.empty() ? 0.0 : cr.gradient_history.back(),
-                  Index(aliased.size()), std::chrono::duration<double>(clock::now() - t0).count()});
+                  Index(aliased.size()), sr.max_relative_error,
+                  std::chrono::duration<double>(clock::now() - t0).count()});
     if (aliased.empty() || round >= o.max_restarts) break;
 
     // Jitter aliased points and their immediate neighbours.
@@ -169,15 +189,8 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   // Final capacity enforcement to high accuracy.
   CapacityOptions fin;
   fin.tolerance = o.final_tolerance;
-  const std::vector<double> targets(n, m);
   const auto fr = solve_capacities(pd, std::span<const double>(targets), density, fin, capacity);
-  result.capacity_iterations += fr.iterations;
-  result.factorizations += fr.factorizations;
-  result.cg_iterations += fr.cg_iterations;
-  result.capacity_restarts += fr.zero_weight_restarts;
-  result.capacity_trials_with_hidden_sites += fr.trials_with_hidden_sites;
-  result.seconds_capacity += fr.seconds_total;
-  result.timings += fr.timings;
+  count(fr);
   result.max_relative_error = fr.max_relative_error;
   result.points.assign(pd.sites().begin(), pd.sites().end());
   result.weights.assign(pd.weights().begin(), pd.weights().end());
