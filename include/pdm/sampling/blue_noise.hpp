@@ -121,13 +121,8 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   // the final solve.
   CapacityState<D, double> capacity;
   auto count = [&](const CapacityResult& r) {
-    result.capacity_iterations += r.iterations;
-    result.factorizations += r.factorizations;
-    result.cg_iterations += r.cg_iterations;
-    result.capacity_restarts += r.zero_weight_restarts;
-    result.capacity_trials_with_hidden_sites += r.trials_with_hidden_sites;
+    detail::add_capacity_counts(result, r);
     result.seconds_capacity += r.seconds_total;
-    result.timings += r.timings;
   };
   for (int round = 0;; ++round) {
     const auto cr = centroidal(pd, density, co, capacity);

@@ -589,6 +589,21 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
   }
 }
 
+namespace detail {
+/// Adds the counts of one capacity solve to a caller's totals (the
+/// capacity_* fields of CentroidalResult and BlueNoiseResult); the caller
+/// adds the seconds it attributes to the solve.
+template <class Totals>
+void add_capacity_counts(Totals& t, const CapacityResult& r) {
+  t.capacity_iterations += r.iterations;
+  t.factorizations += r.factorizations;
+  t.cg_iterations += r.cg_iterations;
+  t.capacity_restarts += r.zero_weight_restarts;
+  t.capacity_trials_with_hidden_sites += r.trials_with_hidden_sites;
+  t.timings += r.timings;
+}
+}  // namespace detail
+
 /// The same from a fresh state (measures the current state first).
 template <MutableComplex C, class Rho = Uniform>
   requires DensityFor<Rho, C>

@@ -204,12 +204,7 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
       }
       const auto r = solve_capacities(c, tspan, density, options.capacity, capacity);
       m = std::move(capacity.measures);
-      result.capacity_iterations += r.iterations;
-      result.factorizations += r.factorizations;
-      result.cg_iterations += r.cg_iterations;
-      result.capacity_restarts += r.zero_weight_restarts;
-      result.capacity_trials_with_hidden_sites += r.trials_with_hidden_sites;
-      result.timings += r.timings;
+      detail::add_capacity_counts(result, r);
       result.seconds_capacity += cap.lap();
     }
     measured = true;
