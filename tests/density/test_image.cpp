@@ -214,6 +214,39 @@ TEST(ImageDensity, ExactAgainstBruteForceClipping) {
   EXPECT_GT(checked, 60);
 }
 
+TEST(ImageDensity, FacetIntegralsToTheOrderAsked) {
+  // The walk integrates facets only as far as the parts ask (A_ij^ρ; b_ij^ρ;
+  // the covariance): every lower part is the same as in the full measure, and
+  // the facet masses alone still match the brute force.
+  const auto img = random_image(12, 10, 41);
+  pdm::PointList<2> q = pdm_test::random_sites<2>(50, 42);
+  for (auto& p : q) p = P2(12 * p[0], 10 * p[1]);
+  pdm::PowerDiagram<2> pd(img.rectangle(), q, pdm_test::random_weights(50, 0.4, 43));
+  const auto all = pdm::measure(pd, img, pdm::MeasureParts::all);
+  const auto masses = pdm::measure(pd, img, pdm::capacity_parts);
+  const auto moments = pdm::measure(pd, img, pdm::MeasureParts::mass | pdm::MeasureParts::facet_moments);
+  ASSERT_EQ(masses.facet_mass.size(), pd.facets().size());
+  EXPECT_TRUE(masses.facet_centroid.empty() && masses.facet_covariance.empty());
+  EXPECT_TRUE(moments.facet_covariance.empty());
+  int checked = 0;
+  for (std::size_t k = 0; k < pd.facets().size(); ++k) {
+    EXPECT_EQ(masses.facet_mass[k], all.facet_mass[k]) << "facet " << k;
+    EXPECT_EQ(moments.facet_mass[k], all.facet_mass[k]) << "facet " << k;
+    if (all.facet_mass[k] > 0) {
+      EXPECT_EQ(moments.facet_centroid[k], all.facet_centroid[k]) << "facet " << k;
+    }
+    const auto& f = pd.facets()[k];
+    const auto [poly, labels] = pd.cell_polygon(f.i);
+    for (std::size_t e = 0; e < poly.size(); ++e) {
+      if (labels[e] != f.j) continue;
+      EXPECT_NEAR(masses.facet_mass[k], brute_segment(img, poly[e], poly[(e + 1) % poly.size()]).mass, 1e-12);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 80);
+  for (Index i = 0; i < pd.size(); ++i) EXPECT_EQ(masses.mass[i], all.mass[i]) << "cell " << i;
+}
+
 TEST(ImageDensity, ExactOnAnOffsetImageWithOblongPixels) {
   // Far from the origin, pixels 0.7 x 1.3: integration relative to each site.
   const auto img = random_image(11, 7, 21).placed(P2(100, -50), P2(100 + 11 * 0.7, -50 + 7 * 1.3));

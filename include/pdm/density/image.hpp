@@ -20,8 +20,8 @@
 // band these antiderivatives are prefix sums over the pixel columns plus a
 // polynomial inside the pixel. Split where it crosses pixel edges, every
 // boundary piece lies in one pixel, where the integrands are polynomials of
-// degree <= 3 and Simpson's rule is exact. Facets are integrated in the same
-// walk. Cost per cell: O(pixels of its bounding box + boundary length in pixels).
+// degree <= 3 in the edge parameter, integrated in closed form. Facets are
+// integrated in the same walk. Cost per cell: O(pixels of its bounding box + boundary length in pixels).
 // A facet lying exactly on a pixel edge takes the mean of the two pixels.
 #include <algorithm>
 #include <cmath>
@@ -140,35 +140,24 @@ struct ImageGrid {
   long count(int axis) const { return axis == 0 ? image.width() : image.height(); }
 };
 
-/// ρ on the piece of the facet a + t d inside grid cell (b, c) (the cell of
-/// its midpoint); a piece lying on a grid line takes the mean of the two grid
-/// cells it separates.
-inline double segment_value(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& d, long b, long c) {
-  const double v = grid.image.band_value(b, c, grid.periodic);
-  if (d[0] == 0) {  // on a vertical grid line?
-    if (grid.line(0, c) == a[0]) return 0.5 * (v + grid.image.band_value(b, c - 1, grid.periodic));
-    if (grid.line(0, c + 1) == a[0]) return 0.5 * (v + grid.image.band_value(b, c + 1, grid.periodic));
-  }
-  if (d[1] == 0) {  // on a horizontal grid line?
-    if (grid.line(1, b) == a[1]) return 0.5 * (v + grid.image.band_value(b - 1, c, grid.periodic));
-    if (grid.line(1, b + 1) == a[1]) return 0.5 * (v + grid.image.band_value(b + 1, c, grid.periodic));
-  }
-  return v;
-}
-
 /// Exact integrals of the image over a convex cell by Green's theorem,
 /// ∫_P g dA = ∮_∂P G dy with ∂G/∂x = g, for g = ρ, ρx, ρy, ρ|x|² (coordinates
 /// relative to grid.origin). In pixel band b the x-antiderivatives
 /// G_k(x) = ∫ρ s^k ds (k = 0, 1, 2) are prefix sums over the columns of the
 /// cell's bounding box plus a polynomial term inside the pixel; along a
 /// boundary piece within one pixel, G_0, G_1, y G_0 and G_2 + y² G_0 are
-/// polynomials of degree <= 3 in the edge parameter, so Simpson's rule on
-/// each piece is exact. The walk also integrates the facets asked for.
+/// polynomials of degree <= 3 in the edge parameter, integrated in closed form
+/// (the means of x^a y^b over a segment from its midpoint and extent). The
+/// walk also integrates the facets asked for, to the order asked for.
 class BoundaryIntegrator {
  public:
+  /// What edge() integrates along a facet: ∫ρ; also ∫ρ(x - o); also ∫ρ(x - o)(x - o)^T.
+  enum class SegmentParts { mass, moment, second };
+
   /// Starts a cell: the band antiderivatives over the bounding box of `poly`.
-  void start(const ImageGrid& grid, const std::vector<Vec<2>>& poly) {
+  void start(const ImageGrid& grid, const std::vector<Vec<2>>& poly, SegmentParts segment_parts = SegmentParts::second) {
     cell_ = PolygonIntegrals{};
+    segment_parts_ = segment_parts;
     double xmin = poly[0][0], xmax = poly[0][0], ymin = poly[0][1], ymax = poly[0][1];
     double area2 = 0;
     for (std::size_t k = 0; k < poly.size(); ++k) {
@@ -188,11 +177,18 @@ class BoundaryIntegrator {
     columns_ = c1_ >= c0_ ? c1_ - c0_ + 1 : 0;
     if (b1_ < b0_) columns_ = 0;
     if (columns_ == 0) return;
-    // powers of the column lines: X^1, X^2, X^3
+    // powers of the column lines, X, X², X³, and each column's ∫ s^k ds (k = 0, 1, 2)
     lines_.resize(3 * std::size_t(columns_ + 1));
+    spans_.resize(3 * std::size_t(columns_));
     for (long j = 0; j <= columns_; ++j) {
       const double x = grid.line(0, c0_ + j);
       lines_[3 * j] = x, lines_[3 * j + 1] = x * x, lines_[3 * j + 2] = x * x * x;
+      if (j == 0) continue;
+      const double* x0 = &lines_[3 * (j - 1)];
+      const double* x1 = x0 + 3;
+      spans_[3 * (j - 1)] = x1[0] - x0[0];
+      spans_[3 * (j - 1) + 1] = (x1[1] - x0[1]) / 2;
+      spans_[3 * (j - 1) + 2] = (x1[2] - x0[2]) / 3;
     }
     const std::size_t stride = 3 * std::size_t(columns_ + 1);
     prefix_.resize(std::size_t(b1_ - b0_ + 1) * stride);
@@ -200,54 +196,70 @@ class BoundaryIntegrator {
     for (long b = b0_; b <= b1_; ++b) {
       double* s = &prefix_[std::size_t(b - b0_) * stride];
       double* r = &rho_[std::size_t(b - b0_) * columns_];
+      for (long j = 0; j < columns_; ++j) r[j] = grid.image.band_value(b, c0_ + j, grid.periodic);
       s[0] = s[1] = s[2] = 0;
       for (long j = 0; j < columns_; ++j) {
-        const double v = r[j] = grid.image.band_value(b, c0_ + j, grid.periodic);
-        const double* x0 = &lines_[3 * j];
-        const double* x1 = x0 + 3;
-        s[3 * j + 3] = s[3 * j] + v * (x1[0] - x0[0]);
-        s[3 * j + 4] = s[3 * j + 1] + v * (x1[1] - x0[1]) / 2;
-        s[3 * j + 5] = s[3 * j + 2] + v * (x1[2] - x0[2]) / 3;
+        const double v = r[j];
+        s[3 * j + 3] = s[3 * j] + v * spans_[3 * j];
+        s[3 * j + 4] = s[3 * j + 1] + v * spans_[3 * j + 1];
+        s[3 * j + 5] = s[3 * j + 2] + v * spans_[3 * j + 2];
       }
     }
   }
 
   /// Adds the edge a -> b of the cell; with `segment`, also its integrals
-  /// along the edge (ρ on a pixel edge: the mean of the two pixels).
+  /// along the edge, to the order start() was given (ρ on a pixel edge: the
+  /// mean of the two pixels).
   void edge(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& b, SegmentIntegrals* segment) {
     const Vec<2> d = b - a;
     const bool green = d[1] != 0 && columns_ > 0;
     if (!green && !segment) return;
-    // pieces between the grid lines crossed, by increasing t (a few: an
-    // insertion sort, where std::inplace_merge would allocate a buffer)
-    ts_.clear();
-    ts_.push_back(0);
+    // the parameters t in (0, 1) where the edge crosses grid lines, per axis
+    // in increasing order, then walked through as one merged sequence
+    double* crossings[2];
+    std::size_t count[2] = {0, 0};
     for (int axis = 0; axis < 2; ++axis) {
-      if (d[axis] == 0) continue;
-      const double lo = std::min(a[axis], b[axis]), hi = std::max(a[axis], b[axis]), per = 1 / d[axis];
-      for (long k = grid.cell_of(axis, lo) + 1; grid.line(axis, k) < hi; ++k) {
-        const double t = (grid.line(axis, k) - a[axis]) * per;
-        if (t > 0 && t < 1) ts_.push_back(t);
+      std::vector<double>& ts = ts_[axis];
+      ts.clear();
+      if (d[axis] != 0) {
+        const double per = 1 / d[axis];
+        if (d[axis] > 0) {
+          for (long k = grid.cell_of(axis, a[axis]); grid.line(axis, k) < b[axis]; ++k) {
+            const double t = (grid.line(axis, k) - a[axis]) * per;
+            if (t > 0 && t < 1) ts.push_back(t);
+          }
+        } else {
+          for (long k = grid.cell_of(axis, a[axis]) + 1; grid.line(axis, k) > b[axis]; --k) {
+            const double t = (grid.line(axis, k) - a[axis]) * per;
+            if (t > 0 && t < 1) ts.push_back(t);
+          }
+        }
       }
+      ts.push_back(1);  // a sentinel
+      crossings[axis] = ts.data();
+      count[axis] = ts.size() - 1;
     }
-    for (std::size_t k = 2; k < ts_.size(); ++k)
-      for (std::size_t j = k; j > 1 && ts_[j] < ts_[j - 1]; --j) std::swap(ts_[j], ts_[j - 1]);
-    ts_.push_back(1);
     const double len = segment ? d.norm() : 0;
-    for (std::size_t k = 0; k + 1 < ts_.size(); ++k) {
-      const double t0 = ts_[k], t1 = ts_[k + 1];
-      if (!(t1 > t0)) continue;
-      const Vec<2> p0 = a + t0 * d, p1 = a + t1 * d, mid = 0.5 * (p0 + p1);
+    std::size_t next[2] = {0, 0};
+    for (double t0 = 0; t0 < 1;) {
+      const double tx = crossings[0][next[0]], ty = crossings[1][next[1]];
+      const double t1 = std::min(tx, ty);  // 1 once both are used up
+      if (tx == t1 && next[0] < count[0]) ++next[0];
+      if (ty == t1 && next[1] < count[1]) ++next[1];
+      if (!(t1 > t0)) continue;  // two lines crossed at the same point
+      const double dt = t1 - t0;
+      const Vec<2> piece = dt * d, mid = a + (t0 + 0.5 * dt) * d;
+      t0 = t1;
       const long band = grid.cell_of(1, mid[1]), column = grid.cell_of(0, mid[0]);  // the piece's pixel
-      if (green) add_green(band, column, p0, mid, p1);
+      if (green) add_green(band, column, mid, piece);
       if (!segment) continue;
       const double rho = segment_value(grid, a, d, band, column);
       if (rho == 0) continue;
-      const double l = rho * len * (t1 - t0);
-      const Vec<2> piece = (t1 - t0) * d;
+      const double l = rho * len * dt;
       segment->mass += l;
+      if (segment_parts_ == SegmentParts::mass) continue;
       segment->moment += l * mid;
-      segment->second += l * (mid * mid.transpose() + piece * piece.transpose() / 12);
+      if (segment_parts_ == SegmentParts::second) segment->second += l * (mid * mid.transpose() + piece * piece.transpose() / 12);
     }
   }
 
@@ -259,46 +271,66 @@ class BoundaryIntegrator {
   }
 
  private:
-  // Simpson on one piece p0 -> p1 inside one pixel (the integrands are cubic).
-  void add_green(long b, long column, const Vec<2>& p0, const Vec<2>& mid, const Vec<2>& p1) {
+  /// ρ of grid cell (band, column): from the bounding box's copy when inside it.
+  double value(const ImageGrid& grid, long band, long column) const {
+    if (band >= b0_ && band <= b1_ && column >= c0_ && column < c0_ + columns_)
+      return rho_[std::size_t(band - b0_) * std::size_t(columns_) + std::size_t(column - c0_)];
+    return grid.image.band_value(band, column, grid.periodic);
+  }
+  /// ρ on the piece of the edge a + t d inside grid cell (b, c) (the cell of
+  /// its midpoint); a piece lying on a grid line takes the mean of the two grid
+  /// cells it separates.
+  double segment_value(const ImageGrid& grid, const Vec<2>& a, const Vec<2>& d, long b, long c) const {
+    const double v = value(grid, b, c);
+    if (d[0] == 0) {  // on a vertical grid line?
+      if (grid.line(0, c) == a[0]) return 0.5 * (v + value(grid, b, c - 1));
+      if (grid.line(0, c + 1) == a[0]) return 0.5 * (v + value(grid, b, c + 1));
+    }
+    if (d[1] == 0) {  // on a horizontal grid line?
+      if (grid.line(1, b) == a[1]) return 0.5 * (v + value(grid, b - 1, c));
+      if (grid.line(1, b + 1) == a[1]) return 0.5 * (v + value(grid, b + 1, c));
+    }
+    return v;
+  }
+
+  // ∫ G dy over one piece inside one pixel, G_k = S_k + v (x^{k+1} - X^{k+1})/(k+1)
+  // in column j of band b: dy times the means E[.] over the piece, with
+  // x = m_x + u Δx, y = m_y + u Δy, u uniform on [-1/2, 1/2] (E[u²] = 1/12).
+  void add_green(long b, long column, const Vec<2>& mid, const Vec<2>& piece) {
     if (b < b0_ || b > b1_) return;  // outside the image: ρ = 0, G = 0
     const long j = column - c0_;
+    if (j < 0) return;  // left of the bounding box: G = 0
     const double* s = &prefix_[std::size_t(b - b0_) * 3 * std::size_t(columns_ + 1)];
-    const double* r = &rho_[std::size_t(b - b0_) * columns_];
-    const Vec<2>* pts[3] = {&p0, &mid, &p1};
-    constexpr double ws[3] = {1, 4, 1};
-    double g0 = 0, g1 = 0, gy = 0, g2 = 0;
-    for (int q = 0; q < 3; ++q) {
-      const double x = (*pts[q])[0], y = (*pts[q])[1];
-      double G0, G1, G2;
-      if (j < 0) {
-        G0 = G1 = G2 = 0;
-      } else if (j >= columns_) {
-        G0 = s[3 * columns_], G1 = s[3 * columns_ + 1], G2 = s[3 * columns_ + 2];
-      } else {
-        const double v = r[j], x2 = x * x;
-        G0 = s[3 * j] + v * (x - lines_[3 * j]);
-        G1 = s[3 * j + 1] + v * (x2 - lines_[3 * j + 1]) / 2;
-        G2 = s[3 * j + 2] + v * (x2 * x - lines_[3 * j + 2]) / 3;
-      }
-      g0 += ws[q] * G0;
-      g1 += ws[q] * G1;
-      gy += ws[q] * y * G0;
-      g2 += ws[q] * (G2 + y * y * G0);
+    const double mx = mid[0], my = mid[1], dx = piece[0], dy = piece[1];
+    const double ey2 = my * my + dy * dy / 12;  // E[y²]
+    const long at = std::min(j, columns_);      // right of the box: G = S at its right edge
+    const double S0 = s[3 * at], S1 = s[3 * at + 1], S2 = s[3 * at + 2];
+    double g0 = S0, g1 = S1, gy = S0 * my, g2 = S2 + S0 * ey2;
+    if (j < columns_) {
+      const double v = rho_[std::size_t(b - b0_) * std::size_t(columns_) + std::size_t(j)];
+      const double X = lines_[3 * j], X2 = lines_[3 * j + 1], X3 = lines_[3 * j + 2];
+      const double dx2 = dx * dx;
+      const double ex2 = mx * mx + dx2 / 12, ex3 = mx * (mx * mx + dx2 / 4);  // E[x²], E[x³]
+      const double exy = mx * my + dx * dy / 12, exy2 = mx * ey2 + my * dx * dy / 6;  // E[xy], E[xy²]
+      g0 += v * (mx - X);
+      g1 += v * (ex2 - X2) / 2;
+      gy += v * (exy - X * my);
+      g2 += v * ((ex3 - X3) / 3 + exy2 - X * ey2);
     }
-    const double k = (p1[1] - p0[1]) / 6;
-    cell_.mass += k * g0;
-    cell_.moment += k * Vec<2>(g1, gy);
-    cell_.second += k * g2;
+    cell_.mass += dy * g0;
+    cell_.moment += dy * Vec<2>(g1, gy);
+    cell_.second += dy * g2;
   }
 
   PolygonIntegrals cell_;
+  SegmentParts segment_parts_ = SegmentParts::second;
   int sign_ = 1;
   long b0_ = 0, b1_ = -1, c0_ = 0, c1_ = -1, columns_ = 0;
   std::vector<double> lines_;   // X_j, X_j², X_j³ for the column lines c0 .. c1 + 1
+  std::vector<double> spans_;   // per column: ∫ s^k ds over it, k = 0, 1, 2
   std::vector<double> prefix_;  // per band: G_0, G_1, G_2 at each column line
   std::vector<double> rho_;     // per band: ρ of each column
-  std::vector<double> ts_;
+  std::vector<double> ts_[2];   // edge(): the grid lines crossed, per axis
 };
 
 template <class C>
@@ -365,7 +397,9 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
     if (poly.size() < 3) return;
     for (auto& p : poly) p -= qi;
     const detail::ImageGrid grid{image, periodic, qi};
-    integrator.start(grid, poly);
+    integrator.start(grid, poly, covariance      ? detail::BoundaryIntegrator::SegmentParts::second
+                                 : facet_moments ? detail::BoundaryIntegrator::SegmentParts::moment
+                                                 : detail::BoundaryIntegrator::SegmentParts::mass);
     for (std::size_t k = 0; k < poly.size(); ++k) {
       const Index facet = want_facets ? locate->owned_extended(c, slot, labels[k]) : -1;
       const bool owned = facet >= 0;  // else ∂Ω, or integrated by the owner

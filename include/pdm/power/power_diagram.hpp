@@ -324,7 +324,6 @@ class PowerDiagram {
     rt_.extract(cells_, n, detail::keep_all, /*adjacency=*/false);  // enough to place the ghosts
     centers_current_ = false;
     std::visit([&](const auto& d) { add_ghosts(d); }, domain_);
-    build_incidence();
   }
 
   /// A ghost copying the weight of internal site `source`; origin: see origin_.
@@ -390,7 +389,6 @@ class PowerDiagram {
         centers_current_ = false;
         if (!detail::flip_to_regular(cells_, points_, point_weights_, /*regular=*/true)) return false;
       }
-      build_incidence();
       return true;
     }
   }
@@ -631,6 +629,7 @@ class PowerDiagram {
   void triangulate();
   void compute_measures() {
     const Index n = size();
+    build_incidence();  // here, not in triangulate(): a trial with hidden sites never needs it
     cell_measures_.resize(n);
     compute_centers();
     constexpr Index grain = 256;
