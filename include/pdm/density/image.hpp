@@ -21,7 +21,8 @@
 // polynomial inside the pixel. Split where it crosses pixel edges, every
 // boundary piece lies in one pixel, where the integrands are polynomials of
 // degree <= 3 in the edge parameter, integrated in closed form. Facets are
-// integrated in the same walk. Cost per cell: O(pixels of its bounding box + boundary length in pixels).
+// integrated in the same walk. Cost per cell: O(pixels of its bounding box +
+// boundary length in pixels).
 // A facet lying exactly on a pixel edge takes the mean of the two pixels.
 #include <algorithm>
 #include <cmath>
@@ -155,7 +156,8 @@ class BoundaryIntegrator {
   enum class SegmentParts { mass, moment, second };
 
   /// Starts a cell: the band antiderivatives over the bounding box of `poly`.
-  void start(const ImageGrid& grid, const std::vector<Vec<2>>& poly, SegmentParts segment_parts = SegmentParts::second) {
+  void start(const ImageGrid& grid, const std::vector<Vec<2>>& poly,
+             SegmentParts segment_parts = SegmentParts::second) {
     cell_ = PolygonIntegrals{};
     segment_parts_ = segment_parts;
     double xmin = poly[0][0], xmax = poly[0][0], ymin = poly[0][1], ymax = poly[0][1];
@@ -259,7 +261,8 @@ class BoundaryIntegrator {
       segment->mass += l;
       if (segment_parts_ == SegmentParts::mass) continue;
       segment->moment += l * mid;
-      if (segment_parts_ == SegmentParts::second) segment->second += l * (mid * mid.transpose() + piece * piece.transpose() / 12);
+      if (segment_parts_ == SegmentParts::second)
+        segment->second += l * (mid * mid.transpose() + piece * piece.transpose() / 12);
     }
   }
 
