@@ -217,9 +217,8 @@ class BoundaryIntegrator {
     const bool green = d[1] != 0 && columns_ > 0;
     if (!green && !segment) return;
     // the parameters t in (0, 1) where the edge crosses grid lines, per axis
-    // in increasing order, then walked through as one merged sequence
-    double* crossings[2];
-    std::size_t count[2] = {0, 0};
+    // in increasing order and ended by 1, then walked through as one merged
+    // sequence
     for (int axis = 0; axis < 2; ++axis) {
       std::vector<double>& ts = ts_[axis];
       ts.clear();
@@ -238,16 +237,14 @@ class BoundaryIntegrator {
         }
       }
       ts.push_back(1);  // a sentinel
-      crossings[axis] = ts.data();
-      count[axis] = ts.size() - 1;
     }
     const double len = segment ? d.norm() : 0;
     std::size_t next[2] = {0, 0};
     for (double t0 = 0; t0 < 1;) {
-      const double tx = crossings[0][next[0]], ty = crossings[1][next[1]];
+      const double tx = ts_[0][next[0]], ty = ts_[1][next[1]];
       const double t1 = std::min(tx, ty);  // 1 once both are used up
-      if (tx == t1 && next[0] < count[0]) ++next[0];
-      if (ty == t1 && next[1] < count[1]) ++next[1];
+      if (tx == t1 && next[0] + 1 < ts_[0].size()) ++next[0];
+      if (ty == t1 && next[1] + 1 < ts_[1].size()) ++next[1];
       if (!(t1 > t0)) continue;  // two lines crossed at the same point
       const double dt = t1 - t0;
       const Vec<2> piece = dt * d, mid = a + (t0 + 0.5 * dt) * d;
