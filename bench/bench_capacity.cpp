@@ -88,6 +88,7 @@ void run(benchmark::State& state, bool ratio_targets, const Rho& rho,
   state.counters["newton"] = r.iterations;
   state.counters["updates"] = r.diagram_updates;
   state.counters["hidden_trials"] = r.trials_with_hidden_sites;
+  state.counters["skipped_trials"] = r.trials_skipped;
   state.counters["err"] = r.max_relative_error;
   state.counters["build_s"] = build;
   state.counters["iter_s"] = r.seconds_total / std::max(1, r.iterations);

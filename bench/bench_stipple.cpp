@@ -67,6 +67,7 @@ void report(benchmark::State& state, const pdm::BlueNoiseResult<D>& r) {
   state.counters["cg"] = r.cg_iterations;
   state.counters["restarts"] = r.capacity_restarts;
   state.counters["hidden_trials"] = r.capacity_trials_with_hidden_sites;
+  state.counters["skipped_trials"] = r.capacity_trials_skipped;
   state.counters["shortened"] = r.shortened_moves;
   state.counters["cap_s"] = r.seconds_capacity;
   state.counters["update_s"] = r.timings.update;

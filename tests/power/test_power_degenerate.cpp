@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <limits>
 
 #include "support/power_checks.hpp"
 
@@ -421,4 +422,70 @@ TEST(PowerDegenerate, HiddenSitesAppearAtTheReportedWeight) {
     ++checked;
   }
   EXPECT_GE(checked, 8);
+}
+
+// PowerDiagram::first_hiding: along w + t dw, the step is the least over every
+// site and every triangle of its real neighbours that fans its link from the
+// neighbour of largest dw, found here from the cell polygons by bisection on
+// the exact test; just
+// beyond it the witness's site is hidden (exactly, and in a diagram built
+// from scratch), just before it the witness does not hide it.
+TEST(PowerDegenerate, FirstHidingStepIsTheLeastOverLinkTriangles) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.05, 0.95), small(0, 1e-3);
+  std::normal_distribution<double> normal(0, 1e-3);
+  const int n = 300;
+  pdm::PointList<2> q(n);
+  std::vector<double> w(n), dw(n);
+  for (int i = 0; i < n; ++i) q[i] = pdm::Vec<2>(u(rng), u(rng)), w[i] = small(rng), dw[i] = normal(rng);
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), q, w);
+  const auto h = pd.first_hiding(std::span<const double>(dw));
+  ASSERT_TRUE(std::isfinite(h.step));
+  ASSERT_GT(h.step, 0.0);
+  ASSERT_LT(h.step, 1.0);
+  auto at = [&](double t) {
+    std::vector<double> x(n);
+    for (int i = 0; i < n; ++i) x[i] = w[i] + t * dw[i];
+    return x;
+  };
+  std::vector<std::vector<pdm::Index>> links(n);
+  for (int i = 0; i < n; ++i)
+    if (!pd.is_hidden(i)) links[i] = pd.cell_polygon(i).second;  // the neighbours, counter-clockwise
+  double least = std::numeric_limits<double>::infinity();
+  int triangles = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& link = links[i];
+    const std::size_t k = link.size();
+    pdm::Index x = -1;  // the apex
+    for (pdm::Index v : link)
+      if (v < n && (x < 0 || dw[v] > dw[x])) x = v;
+    if (x < 0) continue;
+    for (std::size_t e = 0; e < k; ++e) {
+      const pdm::Index b = link[e], c = link[(e + 1) % k];
+      if (b >= n || c >= n || x == b || x == c) continue;
+      const pdm::PowerDiagram<2>::HidingWitness witness{0, i, {x, b, c}};
+      pd.set_weights(at(1));
+      if (!pd.hidden_by(witness)) continue;
+      ++triangles;
+      double lo = 0, hi = 1;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = (lo + hi) / 2;
+        pd.set_weights(at(mid));
+        (pd.hidden_by(witness) ? hi : lo) = mid;
+      }
+      least = std::min(least, hi);
+    }
+  }
+  EXPECT_GT(triangles, 10);
+  EXPECT_NEAR(h.step, least, 1e-9 * least);
+  pd.set_weights(at(h.step * (1 + 1e-7)));
+  EXPECT_TRUE(pd.hidden_by(h)) << "site " << h.site;
+  EXPECT_TRUE(pdm::PowerDiagram<2>(pdm::Box<2>(), q, at(h.step * (1 + 1e-7))).is_hidden(h.site));
+  pd.set_weights(at(h.step * (1 - 1e-7)));
+  EXPECT_FALSE(pd.hidden_by(h)) << "site " << h.site;
+  // after a trial that hid a site and skipped the measures, no witness
+  pd.set_weights(at(1));
+  ASSERT_FALSE(pd.update_unless_hidden());
+  EXPECT_TRUE(std::isinf(pd.first_hiding(std::span<const double>(dw)).step));
+  EXPECT_THROW(pd.first_hiding(std::span<const double>(dw).first(n - 1)), pdm::invalid_input);
 }

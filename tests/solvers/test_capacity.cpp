@@ -126,12 +126,45 @@ TEST(Capacity, OneToTenAndOneToHundredTargets) {
     // rejected trials; at 1:100 the line search meets some.
     EXPECT_LE(r.trials_with_hidden_sites, r.diagram_updates - r.iterations);
     if (ratio == 100) {
-      EXPECT_GT(r.trials_with_hidden_sites, 0) << history(r);
+      EXPECT_GT(r.trials_with_hidden_sites + r.trials_skipped, 0) << history(r);
     }
     if (ratio == 10) {
       EXPECT_LE(r.iterations, 10) << history(r);
     }
   }
+}
+
+/// A power diagram whose line searches cannot skip a trial: without
+/// first_hiding, solve_capacities builds every one.
+struct DiagramBuildingEveryTrial : pdm::PowerDiagram<2> {
+  using pdm::PowerDiagram<2>::PowerDiagram;
+  template <class... A>
+  void first_hiding(A&&...) const = delete;
+};
+
+// The trials skipped unbuilt (PowerDiagram::first_hiding) are trials that
+// would have hidden a site: the same steps, the same weights, and each
+// skipped trial is one update fewer and one hidden trial fewer.
+TEST(Capacity, SkippedTrialsAreTrialsThatHideASite) {
+  const auto sites = [] {
+    auto q = pdm_test::random_sites<2>(1500, 2);
+    for (auto& p : q) p[0] *= 2;
+    return q;
+  }();
+  const pdm::Box<2> box(pdm::Vec<2>(0, 0), pdm::Vec<2>(2, 1));
+  const auto targets = ratio_targets(1500, 100, 2.0, 3);
+  pdm::PowerDiagram<2> skipping(box, sites);
+  DiagramBuildingEveryTrial building(box, sites);
+  const auto a = pdm::solve_capacities(skipping, std::span<const double>(targets));
+  const auto b = pdm::solve_capacities(building, std::span<const double>(targets));
+  ASSERT_TRUE(a.converged);
+  ASSERT_TRUE(b.converged);
+  EXPECT_GT(a.trials_skipped, 0);
+  EXPECT_EQ(b.trials_skipped, 0);
+  EXPECT_EQ(a.step_history, b.step_history);
+  EXPECT_EQ(a.trials_with_hidden_sites + a.trials_skipped, b.trials_with_hidden_sites);
+  EXPECT_EQ(a.diagram_updates + a.trials_skipped, b.diagram_updates);
+  for (Index i = 0; i < skipping.size(); ++i) EXPECT_NEAR(skipping.weight(i), building.weight(i), 1e-12) << i;
 }
 
 /// The same solve with the Newton systems preconditioned by multigrid and by

@@ -227,6 +227,30 @@ class PowerDiagram {
     for (int k = 0; k < 3; ++k) out.weight += lambda[k] * (point_weights_[s[k]] - corner[k].squaredNorm());
     return out;
   }
+  /// 2D, a shortcut for line searches on the weights: site `site` is hidden
+  /// when its lifted point (q, |q|² - w) lies above the plane through the
+  /// lifted points of three sites `by` whose triangle holds q (it is then not
+  /// on the lower hull). Along w + t dw the lifted heights are linear in t,
+  /// so each such test is passed beyond one t; `step` is the least of them.
+  struct HidingWitness {
+    Scalar step = std::numeric_limits<Scalar>::infinity();  ///< +∞: none found
+    Index site = -1;
+    std::array<Index, 3> by{-1, -1, -1};
+  };
+  /// The witness with the least step along w + t dw, w the weights of the last
+  /// update() and dw one value per site, among the triangles of real
+  /// neighbours of each site in the current triangulation that fan its link
+  /// from the neighbour with the largest dw (whose lifted point drops
+  /// fastest). None after an update_unless_hidden() that skipped the
+  /// measures. The step is computed in floating point: check a trial with
+  /// hidden_by() before trusting it. One pass over the cells, in parallel.
+  HidingWitness first_hiding(std::span<const Scalar> dw) const
+    requires(D == 2);
+  /// Exactly (CGAL's filtered predicates, the weights set last): q_site lies
+  /// strictly inside the triangle of `by` and its lifted point strictly above
+  /// their plane, so no regular triangulation of these weights has the site.
+  bool hidden_by(const HidingWitness& h) const
+    requires(D == 2);
   /// The sites in Morton order (a permutation of 0..size()-1): loops over the
   /// cells in this order touch the diagram's memory nearly sequentially.
   std::span<const Index> spatial_order() const { return order_; }
@@ -894,6 +918,99 @@ bool PowerDiagram<D, Traits>::update_unless_hidden() {
   for (Index k = 0; k < n; ++k) hidden_[order_[k]] = !cells_.present[k];
   measures_pending_ = true;
   return false;
+}
+
+template <int D, class Traits>
+auto PowerDiagram<D, Traits>::first_hiding(std::span<const Scalar> dw) const -> HidingWitness
+  requires(D == 2)
+{
+  const Index n = size();
+  if (Index(dw.size()) != n)
+    throw invalid_input("PowerDiagram::first_hiding: " + std::to_string(dw.size()) + " weight steps for " +
+                        std::to_string(n) + " sites");
+  HidingWitness none;
+  if (measures_pending_ || Index(incidence_begin_.size()) != n + 1) return none;
+  constexpr Index grain = 2048;
+  const Index chunks = (n + grain - 1) / grain;
+  LargeVector<Scalar> rate(static_cast<std::size_t>(n));  // dw in the internal order: one jump per site, not one per neighbour
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 8192), [&](const auto& r) {
+    for (Index k = r.begin(); k < r.end(); ++k) rate[std::size_t(k)] = dw[std::size_t(order_[k])];
+  });
+  // the best per chunk, merged in order: the same whatever the number of threads
+  std::vector<HidingWitness> best(static_cast<std::size_t>(chunks));
+  auto cross = [](const Point& u, const Point& v) { return u[0] * v[1] - u[1] * v[0]; };
+  tbb::parallel_for(Index(0), chunks, [&](Index chunk) {
+    struct End {
+      Index v;
+      Point u;        // position relative to the site
+      Scalar h, dh;   // lifted height |u|² - w, and its rate -dw
+    };
+    std::vector<std::array<End, 2>> edge;  // the link's edges, counter-clockwise around the site
+    HidingWitness& out = best[std::size_t(chunk)];
+    for (Index k = chunk * grain; k < std::min(n, (chunk + 1) * grain); ++k) {
+      if (!cells_.present[std::size_t(k)]) continue;
+      const Point& q = points_[k];
+      auto end = [&](Index v) {  // ghosts (v >= n) are only placeholders: the tests use real sites
+        const Point u = points_[v] - q;
+        return End{v, u, u.squaredNorm() - point_weights_[v], v < n ? -rate[std::size_t(v)] : Scalar(0)};
+      };
+      edge.clear();
+      for (Index c = incidence_begin_[k]; c < incidence_begin_[k + 1]; ++c) {
+        const auto& s = cells_.cells[std::size_t(incidence_[c])];
+        const int p = s[0] == k ? 0 : s[1] == k ? 1 : 2;
+        Index a = s[(p + 1) % 3], b = s[(p + 2) % 3];
+        if (cells_.orientation[std::size_t(incidence_[c])] < 0) std::swap(a, b);
+        edge.push_back({end(a), end(b)});
+      }
+      // The apex: the real neighbour whose lifted point drops fastest (every
+      // link vertex starts one edge); the fan from it over the link.
+      const End* x = nullptr;
+      for (const auto& e : edge)
+        if (e[0].v < n && (!x || e[0].dh < x->dh)) x = &e[0];
+      if (!x) continue;
+      const Scalar h = -point_weights_[k], dh = -rate[std::size_t(k)];
+      for (const auto& [b, c] : edge) {
+        if (b.v >= n || c.v >= n || b.v == x->v || c.v == x->v) continue;
+        // q inside (x, b, c): barycentric weights cross(u_b, u_c), cross(u_c, u_x), cross(u_x, u_b) > 0
+        const Scalar lx = cross(b.u, c.u), lb = cross(c.u, x->u), lc = cross(x->u, b.u);
+        if (!(lx > 0 && lb > 0 && lc > 0)) continue;
+        const Scalar sum = lx + lb + lc;
+        // above the plane: g(t) = h(t) - Σ λ h_v(t) > 0, linear in t
+        const Scalar g0 = h - (lx * x->h + lb * b.h + lc * c.h) / sum;
+        const Scalar g1 = dh - (lx * x->dh + lb * b.dh + lc * c.dh) / sum;
+        if (!(g1 > 0)) continue;
+        const Scalar t = std::max(Scalar(0), -g0 / g1);
+        if (t < out.step) out = {t, order_[k], {order_[x->v], order_[b.v], order_[c.v]}};
+      }
+    }
+  });
+  for (const auto& b : best)
+    if (b.step < none.step) none = b;
+  return none;
+}
+
+template <int D, class Traits>
+bool PowerDiagram<D, Traits>::hidden_by(const HidingWitness& h) const
+  requires(D == 2)
+{
+  const Index n = size();
+  if (h.site < 0 || h.site >= n) return false;
+  for (Index v : h.by)
+    if (v < 0 || v >= n || v == h.site) return false;
+  using K = CGAL::Epick;
+  const auto orientation = K().orientation_2_object();
+  auto bare = [&](Index i) { return K::Point_2(sites_[i][0], sites_[i][1]); };
+  auto weighted = [&](Index i) { return K::Weighted_point_2(bare(i), weights_[i]); };
+  auto [x, b, c] = h.by;
+  const auto turn = orientation(bare(x), bare(b), bare(c));
+  if (turn == CGAL::COLLINEAR) return false;
+  if (turn == CGAL::RIGHT_TURN) std::swap(b, c);
+  const auto q = bare(h.site);
+  if (orientation(bare(x), bare(b), q) != CGAL::LEFT_TURN || orientation(bare(b), bare(c), q) != CGAL::LEFT_TURN ||
+      orientation(bare(c), bare(x), q) != CGAL::LEFT_TURN)
+    return false;
+  return PowerSideOfOrientedPowerCircle2()(weighted(x), weighted(b), weighted(c), weighted(h.site)) ==
+         CGAL::ON_NEGATIVE_SIDE;
 }
 
 template <int D, class Traits>

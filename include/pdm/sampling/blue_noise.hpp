@@ -75,6 +75,7 @@ struct BlueNoiseResult {
   int cg_iterations = 0;           ///< their conjugate-gradient iterations
   int capacity_restarts = 0;       ///< capacity solves sent back to zero weights by a cell left empty by a move
   int capacity_trials_with_hidden_sites = 0;  ///< their line-search trials rejected unmeasured (a site lost its cell)
+  int capacity_trials_skipped = 0;  ///< their line-search trials rejected without an update (a site certainly hidden)
   int shortened_moves = 0;         ///< moves of the sites halved because they hid a few sites
   double seconds_capacity = 0;     ///< time in capacity solves (the rest: position steps, regularity)
   SolverTimings timings;           ///< where the solves' time went (capacity solves and position steps)
@@ -133,6 +134,7 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
     result.cg_iterations += cr.cg_iterations;
     result.capacity_restarts += cr.capacity_restarts;
     result.capacity_trials_with_hidden_sites += cr.capacity_trials_with_hidden_sites;
+    result.capacity_trials_skipped += cr.capacity_trials_skipped;
     result.shortened_moves += cr.shortened_moves;
     result.seconds_capacity += cr.seconds_capacity;
     result.timings += cr.timings;

@@ -32,9 +32,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pdm/density/measures.hpp"
@@ -95,6 +97,7 @@ struct CapacityResult {
   int cg_iterations = 0;           ///< preconditioned conjugate-gradient iterations
   int zero_weight_restarts = 0;    ///< starts with an empty cell that fell back to zero weights
   int trials_with_hidden_sites = 0;  ///< line-search trials rejected unmeasured: a site lost its cell
+  int trials_skipped = 0;  ///< line-search trials rejected without an update: a site certainly hidden (first_hiding)
   double max_relative_error = 0;   ///< max_i |V_i^ρ - V̄_i| / V̄_i at the end, V̄ rescaled to sum to |Ω|^ρ as measured at the start
   std::vector<double> error_history;     ///< max relative error before each step, and at the end
   std::vector<double> residual_history;  ///< ‖V̄ - V^ρ‖₂, same points
@@ -223,6 +226,32 @@ Index hidden_site_count(const C& c) {
   Index hidden = 0;
   for (Index i = 0; i < c.size(); ++i) hidden += c.is_hidden(i);
   return hidden;
+}
+
+/// Damped line searches: the witness (PowerDiagram::first_hiding) of the least
+/// step along dw from c's current weights that certainly hides a site, for a
+/// complex that can tell; steps beyond it are rejected without an update.
+struct NoHidingWitness {
+  double step = std::numeric_limits<double>::infinity();
+};
+template <class C, class Scalar>
+auto first_hiding(const C& c, std::span<const Scalar> dw) {
+  if constexpr (requires { c.first_hiding(dw); })
+    return c.first_hiding(dw);
+  else
+    return NoHidingWitness{};
+}
+/// Whether the trial weights w, t along the direction of `h`, certainly hide
+/// h's site (exact predicates); sets them as c's weights when it tests.
+template <class C, class Witness, class Scalar>
+bool certainly_hidden(C& c, const Witness& h, Scalar t, const std::vector<Scalar>& w) {
+  if constexpr (requires { c.hidden_by(h); }) {
+    if (!(t > h.step)) return false;
+    c.set_weights(std::span<const Scalar>(w));
+    return c.hidden_by(h);
+  } else {
+    return false;
+  }
 }
 
 /// The numbering of the unknowns for c (its spatial_rank(), when it has one),
@@ -435,6 +464,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
         Scalar(options.residual_tolerance) * std::accumulate(tgt.begin(), tgt.end(), Scalar(0)) / Scalar(n);
     Scalar norm = residual_norm(mm.mass, tgt);
     Scalar last_step = 1;
+    bool first_step = true;
     for (;;) {
       const Scalar err = max_error(mm.mass, tgt);
       if (floor == 0) {
@@ -478,10 +508,23 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
       detail::parallel_entries(n, [&](Index i) { step[i] = dw[at(i)]; });
       Scalar t = 1;
       bool accepted = false;
+      // In damped phases (the last step, or the first of a solve), the trials
+      // beyond the first step that certainly hides a site are not even built.
+      watch.lap();
+      const std::span<const Scalar> direction(step);
+      using Witness = decltype(detail::first_hiding(std::as_const(c), direction));
+      const Witness hiding =
+          last_step < 1 || first_step ? detail::first_hiding(std::as_const(c), direction) : Witness{};
+      first_step = false;
+      result.timings.update += watch.lap();
       // after a full step fails, the halving jumps to 4 times the last step
       auto next_t = [&](Scalar x) { return x == 1 && 4 * last_step < Scalar(0.5) ? 4 * last_step : x / 2; };
       for (int halving = 0; halving <= options.max_halvings; ++halving, t = next_t(t)) {
         for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * step[i];
+        if (detail::certainly_hidden(c, hiding, t, w)) {
+          ++result.trials_skipped;
+          continue;
+        }
         if (update(w, /*trial=*/true) != Update::built) continue;
         mm = measure_now();
         add_floor(mm, floor);
@@ -523,7 +566,7 @@ CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> target
     result.message = std::move(message);
     if (!ok) {
       result.message += "; error history:";
-      for (double e : result.error_history) result.message += " " + detail::sci(e);
+      for (double e : result.error_history) result.message.append(" ").append(detail::sci(e));
     }
     result.seconds_total = total.lap();
     if (!ok && options.throw_on_failure) throw numerical_error("solve_capacities: " + result.message);
@@ -600,6 +643,7 @@ void add_capacity_counts(Totals& t, const CapacityResult& r) {
   t.cg_iterations += r.cg_iterations;
   t.capacity_restarts += r.zero_weight_restarts;
   t.capacity_trials_with_hidden_sites += r.trials_with_hidden_sites;
+  t.capacity_trials_skipped += r.trials_skipped;
   t.timings += r.timings;
 }
 }  // namespace detail

@@ -77,6 +77,7 @@ struct CentroidalResult {
   int capacity_restarts = 0;             ///< solves that began with an empty cell and fell back to zero weights
   int shortened_moves = 0;               ///< moves halved because they hid a few sites (shorten_moves_hiding)
   int capacity_trials_with_hidden_sites = 0;  ///< their line-search trials rejected unmeasured (a site lost its cell)
+  int capacity_trials_skipped = 0;  ///< their line-search trials rejected without an update (a site certainly hidden)
   std::vector<double> energy_history;    ///< F^ρ before each step, and at the end
   std::vector<double> gradient_history;  ///< ‖∇_q F^ρ‖ / (√n m h), same points
   double seconds_total = 0, seconds_capacity = 0;
