@@ -929,7 +929,9 @@ auto PowerDiagram<D, Traits>::first_hiding(std::span<const Scalar> dw) const -> 
     throw invalid_input("PowerDiagram::first_hiding: " + std::to_string(dw.size()) + " weight steps for " +
                         std::to_string(n) + " sites");
   HidingWitness none;
-  if (measures_pending_ || Index(incidence_begin_.size()) != n + 1) return none;
+  if (measures_pending_ || cells_.dimension != 2 || cells_.orientation.size() != cells_.cells.size() ||
+      Index(incidence_begin_.size()) != n + 1)
+    return none;
   constexpr Index grain = 2048;
   const Index chunks = (n + grain - 1) / grain;
   LargeVector<Scalar> rate(static_cast<std::size_t>(n));  // dw in the internal order: one jump per site, not one per neighbour
