@@ -427,9 +427,9 @@ TEST(PowerDegenerate, HiddenSitesAppearAtTheReportedWeight) {
 // PowerDiagram::first_hiding: along w + t dw, the step is the least over every
 // site and every triangle of its real neighbours that fans its link from the
 // neighbour of largest dw, found here from the cell polygons by bisection on
-// the exact test; just
-// beyond it the witness's site is hidden (exactly, and in a diagram built
-// from scratch), just before it the witness does not hide it.
+// the exact test; just beyond it the witness's site is hidden (exactly, and
+// in a diagram built from scratch), just before it the witness does not hide
+// it.
 TEST(PowerDegenerate, FirstHidingStepIsTheLeastOverLinkTriangles) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.05, 0.95), small(0, 1e-3);

@@ -934,7 +934,9 @@ auto PowerDiagram<D, Traits>::first_hiding(std::span<const Scalar> dw) const -> 
     return none;
   constexpr Index grain = 2048;
   const Index chunks = (n + grain - 1) / grain;
-  LargeVector<Scalar> rate(static_cast<std::size_t>(n));  // dw in the internal order: one jump per site, not one per neighbour
+  // dw in the internal order, read once per site instead of once per link
+  // vertex (0.115 s against 0.135 s a pass at 10^6)
+  LargeVector<Scalar> rate(static_cast<std::size_t>(n));
   tbb::parallel_for(tbb::blocked_range<Index>(0, n, 8192), [&](const auto& r) {
     for (Index k = r.begin(); k < r.end(); ++k) rate[std::size_t(k)] = dw[std::size_t(order_[k])];
   });
@@ -958,11 +960,10 @@ auto PowerDiagram<D, Traits>::first_hiding(std::span<const Scalar> dw) const -> 
       };
       edge.clear();
       for (Index c = incidence_begin_[k]; c < incidence_begin_[k + 1]; ++c) {
-        const auto& s = cells_.cells[std::size_t(incidence_[c])];
-        const int p = s[0] == k ? 0 : s[1] == k ? 1 : 2;
-        Index a = s[(p + 1) % 3], b = s[(p + 2) % 3];
-        if (cells_.orientation[std::size_t(incidence_[c])] < 0) std::swap(a, b);
-        edge.push_back({end(a), end(b)});
+        const Index t = incidence_[c];
+        const auto& s = cells_.cells[std::size_t(t)];
+        const auto ccw = detail::counter_clockwise_from(k, s, cells_.orientation[std::size_t(t)], t);
+        edge.push_back({end(s[ccw[1]]), end(s[ccw[2]])});
       }
       // The apex: the real neighbour whose lifted point drops fastest (every
       // link vertex starts one edge); the fan from it over the link.
