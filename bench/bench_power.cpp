@@ -14,6 +14,8 @@
 //                     halved and doubled: a rebuild);
 //   pdm_reweight_2D   small weight steps (Newton) on well-spaced sites: the
 //                     repair by flips against the rebuild;
+//   pdm_move_2D       Lloyd-sized moves of the sites: the repair (in stages
+//                     when triangles turn over) against the rebuild;
 //   voro_container_poly  voro++ radical tessellation: volume, centroid, face
 //                     areas and neighbours of every cell (voronoicell_neighbor).
 // Sites: uniform in [0,1]^D. Weights: uniform in [0, 0.1 h^2], h = n^(-1/D)
@@ -277,6 +279,47 @@ void pdm_reweight_2D(benchmark::State& state) {
   state.counters["sites/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+/// Lloyd-sized moves in 2D: the sites alternate between two consecutive
+/// Lloyd iterates of random sites (the third and fourth), so every update
+/// moves each site by a fraction of the spacing and turns some triangles over.
+/// `repair` 1: set_sites + update (repair_triangulation, in stages when
+/// triangles turn over); 0: the diagram of the same sites built from scratch.
+/// Counters "repaired" and "staged": the fractions of updates repaired, and
+/// repaired in stages.
+void pdm_move_2D(benchmark::State& state) {
+  const bool repair = state.range(1) != 0;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(2)));
+  pdm::PowerDiagram<2> pd(pdm::Box<2>(), sites<2>(state.range(0)).q);
+  auto lloyd = [&]() {
+    pdm::PointList<2> c(std::size_t(pd.size()));
+    for (pdm::Index i = 0; i < pd.size(); ++i) c[std::size_t(i)] = pd.centroid(i);
+    pd.set_sites(c);
+    pd.update();
+  };
+  for (int k = 0; k < 3; ++k) lloyd();
+  const pdm::PointList<2> a(pd.sites().begin(), pd.sites().end());
+  lloyd();
+  const pdm::PointList<2> b(pd.sites().begin(), pd.sites().end());
+  const std::size_t repaired0 = pd.repaired_updates(), staged0 = pd.staged_repairs();
+  bool to_a = true;
+  for (auto _ : state) {
+    const pdm::PointList<2>& target = to_a ? a : b;
+    to_a = !to_a;
+    const auto t0 = Clock::now();
+    if (repair) {
+      pd.set_sites(target);
+      pd.update();
+    } else {
+      const pdm::PowerDiagram<2> fresh(pdm::Box<2>(), target);
+      benchmark::DoNotOptimize(fresh.volume(0));
+    }
+    state.SetIterationTime(seconds_since(t0));
+  }
+  if (repair) check_total_volume(pd);
+  state.counters["repaired"] = double(pd.repaired_updates() - repaired0) / double(state.iterations());
+  state.counters["staged"] = double(pd.staged_repairs() - staged0) / double(state.iterations());
+}
+
 #ifdef PDM_BENCH_HAVE_VORO
 // ------------------------------------------------------------ voro++
 struct VoroTotals {
@@ -379,6 +422,10 @@ BENCHMARK(pdm_update<2>)->Args({100000, 1})->Args({100000, 2})->Unit(benchmark::
 BENCHMARK(pdm_reweight_2D)
     ->ArgsProduct({{10000, 100000, 1000000}, {0, 1}, {1}})
     ->Args({1000000, 1, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
+BENCHMARK(pdm_move_2D)
+    ->ArgsProduct({{100000, 1000000}, {0, 1}, {2}})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime();
 BENCHMARK(pdm_update<3>)->Args({100000, 1})->Args({100000, 2})->Unit(benchmark::kMillisecond)->UseManualTime();

@@ -175,7 +175,8 @@ pdm::PointList<2> spaced_sites_in(const pdm::AnyDomain<2>& domain, int n, std::u
 
 /// Site walks of growing size (in units of h), at fixed random weights: small
 /// moves are repaired (the points move with their ghosts, then flips), large
-/// ones invert triangles or move cells across ∂Ω and need the rebuild.
+/// ones invert triangles even a sixteenth of the way (neighbours move
+/// independently) or move cells across ∂Ω and need the rebuild.
 template <class Dom>
 void check_moves(const Dom& domain, pdm::PointList<2> q, const V<2>& period, std::uint64_t seed) {
   const Index n = Index(q.size());
@@ -210,6 +211,31 @@ TEST(PowerRepair, MovedSitesMatchAFreshBuildOnBothPaths) {
   check_moves(pdm::PeriodicBox<2>(), spaced_sites_in(pdm::PeriodicBox<2>(), 1500, 79), V<2>(1, 1), 80);
   const pdm::ConvexPolytope<2> triangle({{V<2>(-1, 0), 0}, {V<2>(0, -1), 0}, {V<2>(1, 1), 1}});
   check_moves(triangle, spaced_sites_in(triangle, 1500, 81), V<2>::Zero(), 82);
+}
+
+namespace {
+/// Lloyd steps from random sites (coherent moves, as in centroidal): the
+/// steps that turn triangles over are repaired in stages (flips at a fraction
+/// of the way first), and every step matches a fresh build.
+template <class Dom>
+void check_lloyd_steps(const Dom& domain, const pdm::PointList<2>& q) {
+  pdm::PowerDiagram<2> pd(domain, q);
+  for (int step = 0; step < 8; ++step) {
+    pdm::PointList<2> c(q.size());
+    for (Index i = 0; i < pd.size(); ++i) c[std::size_t(i)] = pd.centroid(i);
+    pd.set_sites(c);
+    pd.update();
+    SCOPED_TRACE("Lloyd step " + std::to_string(step));
+    expect_same_diagram(pd, pdm::PowerDiagram<2>(domain, c), V<2>::Zero());
+  }
+  EXPECT_GT(pd.staged_repairs(), 0u) << "Lloyd steps that turn triangles over are repaired in stages";
+}
+}  // namespace
+
+TEST(PowerRepair, LloydStepsAreRepairedInStagesAndMatchAFreshBuild) {
+  check_lloyd_steps(pdm::Box<2>(), random_sites_in(pdm::Box<2>(), 3000, 85));
+  const pdm::ConvexPolytope<2> triangle({{V<2>(-1, 0), 0}, {V<2>(0, -1), 0}, {V<2>(1, 1), 1}});
+  check_lloyd_steps(triangle, random_sites_in(triangle, 3000, 86));
 }
 
 TEST(PowerRepair, CoincidingSitesAreRejectedAndFarMovesRebuild) {

@@ -113,3 +113,30 @@ TEST(PowerThreads, Repair2DBitwiseIdentical) {
   for (pdm::Index i = 0; i < two.size(); ++i) total += two.volume(i);
   EXPECT_NEAR(total, 1.0, 1e-12);
 }
+
+TEST(PowerThreads, StagedRepair2DBitwiseIdentical) {
+  // Two Lloyd steps from random sites: the second turns triangles over and
+  // is repaired in stages (flips at a fraction of the way first), the same
+  // for any thread count.
+  ASSERT_GE(tbb::info::default_concurrency(), 2);
+  std::mt19937_64 rng(55);
+  const auto q = random_points<2>(20000, pdm::Vec<2>(0, 0), pdm::Vec<2>(1, 1), rng);
+  const pdm::PointList<2> qq(q.begin(), q.end());
+  auto lloyd = [](pdm::PowerDiagram<2>& pd) {
+    pdm::PointList<2> c(pd.size());
+    for (pdm::Index i = 0; i < pd.size(); ++i) c[i] = pd.centroid(i);
+    pd.set_sites(c);
+    pd.update();
+  };
+  auto staged = [&](int threads) {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+    pdm::PowerDiagram<2> pd(pdm::Box<2>(), qq);
+    lloyd(pd);
+    const std::size_t before = pd.staged_repairs();
+    lloyd(pd);
+    EXPECT_EQ(pd.staged_repairs(), before + 1) << "a repair in stages";
+    return pd;
+  };
+  const auto two = staged(2), one = staged(1);
+  expect_bitwise_equal<2>(two, one);
+}

@@ -26,12 +26,14 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <variant>
@@ -131,6 +133,9 @@ class PowerDiagram {
   /// How many update() calls repaired the last triangulation instead of
   /// rebuilding it (for benchmarks and tests).
   std::size_t repaired_updates() const { return repaired_updates_; }
+  /// How many of those moved sites so far that some triangles turned over,
+  /// and were repaired in stages (2D; see repair_triangulation).
+  std::size_t staged_repairs() const { return staged_repairs_; }
   /// Each site's position in the internal numbering (a Morton order of the
   /// sites of the last rebuild): sites close in it are close in space, and
   /// facets() comes in that order. Solvers number their unknowns by it for
@@ -391,21 +396,25 @@ class PowerDiagram {
 
   /// 2D: the last triangulation, with the points (when the sites moved) and
   /// weights updated, flipped to regularity (detail::flip_to_regular hides
-  /// and reinserts points as the weights say). A cell that grew past a
+  /// and reinserts points as the weights say). A move that turns triangles
+  /// over is done in stages (move_in_stages). A cell that grew past a
   /// bounding hyperplane gets the mirrors it lacks, inserted the same way.
-  /// False (then the caller rebuilds) when the number of sites changed, when a
-  /// moved point left its cells (is_embedded), when flips cannot do it, or
-  /// when the ghosts still do not clip every cell to the domain.
+  /// False (then the caller rebuilds) when the number of sites changed, when
+  /// the stages do not get the points to their new positions, when flips
+  /// cannot do it, or when the ghosts still do not clip every cell to the
+  /// domain.
   bool repair_triangulation() {
     if constexpr (D != 2) {
       return false;
     } else {
       if (cells_.dimension != 2 || cells_.adjacent.empty() || Index(order_.size()) != size()) return false;
-      if (sites_changed_ && !std::visit([&](const auto& d) { return move_points(d); }, domain_)) return false;
+      if (sites_changed_) moved_from_.assign(points_.begin(), points_.end());
+      const bool embedded = !sites_changed_ || std::visit([&](const auto& d) { return move_points(d); }, domain_);
       tbb::parallel_for(tbb::blocked_range<Index>(0, size(), 8192), [&](const auto& r) {
         for (Index k = r.begin(); k < r.end(); ++k) point_weights_[k] = weights_[order_[k]];
       });
       for (std::size_t g = std::size_t(size()); g < points_.size(); ++g) point_weights_[g] = point_weights_[source_[g]];
+      if (!embedded && !move_in_stages()) return false;
       centers_current_ = false;
       if (!detail::flip_to_regular(cells_, points_, point_weights_)) return false;
       for (int round = 0; !std::visit([&](const auto& d) { return ghosts_still_clip(d); }, domain_); ++round) {
@@ -413,8 +422,53 @@ class PowerDiagram {
         centers_current_ = false;
         if (!detail::flip_to_regular(cells_, points_, point_weights_, /*regular=*/true)) return false;
       }
+      staged_repairs_ += !embedded;
       return true;
     }
+  }
+  /// Lawson's flips need an embedded triangulation. When the points' move
+  /// (from moved_from_ to points_) turns some triangles over, the points go
+  /// there in up to three stages: each along the largest fraction 1/2, 1/4,
+  /// 1/8 or 1/16 of the remaining way that keeps every triangle's orientation
+  /// (is_embedded, exact), where the triangulation is flipped to regular. The
+  /// triangles that were about to turn over are flipped away first, as in a
+  /// kinetic triangulation, in a few steps instead of one per event. True
+  /// when the triangulation is embedded at the points' new positions
+  /// (points_). A Lloyd step at 10^6 sites: 0.3–0.8 s, against 1.0–1.4 s for
+  /// a rebuild.
+  bool move_in_stages() {
+    if constexpr (D == 2) {
+      // A site that crossed a periodic boundary (wrapped) or moved across a
+      // quarter of Ω goes back to the rebuild at once.
+      const Scalar far =
+          std::visit([](const auto& d) { return Scalar((d.upper() - d.lower()).maxCoeff()); }, domain_) / 4;
+      const bool jumped = tbb::parallel_reduce(
+          tbb::blocked_range<std::size_t>(0, points_.size(), 8192), false,
+          [&](const auto& r, bool j) {
+            for (std::size_t k = r.begin(); k < r.end() && !j; ++k)
+              j = (points_[k] - moved_from_[k]).cwiseAbs().maxCoeff() > far;
+            return j;
+          },
+          std::logical_or<>());
+      if (jumped) return false;
+      const LargeVector<Point> to(points_.begin(), points_.end());
+      auto go = [&](Scalar t) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, to.size(), 8192), [&](const auto& r) {
+          for (std::size_t k = r.begin(); k < r.end(); ++k) points_[k] = moved_from_[k] + t * (to[k] - moved_from_[k]);
+        });
+        return detail::is_embedded(cells_, points_);
+      };
+      for (int stage = 0; stage < 3; ++stage) {
+        Scalar t = Scalar(0.5);
+        while (!go(t))
+          if ((t /= 2) < Scalar(1) / 16) return false;
+        centers_current_ = false;
+        if (!detail::flip_to_regular(cells_, points_, point_weights_)) return false;
+        std::copy(points_.begin(), points_.end(), moved_from_.begin());
+        if (go(1)) return true;
+      }
+    }
+    return false;
   }
   /// The sites at their new positions, in the internal order of the last
   /// build, and their ghosts with them; true if the triangulation still is one.
@@ -869,6 +923,7 @@ class PowerDiagram {
   std::vector<Scalar> weights_;
   // sites followed by ghosts; origin_[k] = real site a ghost copies, -1 for mirrors
   LargeVector<Point> points_;
+  LargeVector<Point> moved_from_;  // repair_triangulation: the points before a move
   LargeVector<Scalar> point_weights_;
   std::vector<Index> origin_;  // (internal indices)
   std::vector<Index> source_;  // every point: the internal site whose weight it carries
@@ -878,7 +933,7 @@ class PowerDiagram {
   Scalar periodic_margin_ = 0;  // periodic box: the copies cover the box grown by this
   bool sites_changed_ = true;   // set_sites since the last update (a repair moves the points first)
   std::vector<Index> sorted_order_;  // set_sites: the sites' Morton order, for the next rebuild
-  std::size_t repaired_updates_ = 0;
+  std::size_t repaired_updates_ = 0, staged_repairs_ = 0;
   std::vector<Index> order_, rank_;  // internal index -> caller's, and back
   RegularTriangulation<D, Traits> rt_;
   TriangulationCells<D> cells_;
