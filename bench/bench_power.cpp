@@ -45,6 +45,7 @@
 
 #include "pdm/instances.hpp"  // PowerDiagram<2, 3> is compiled once, in pdm_instances
 #include "pdm/power/power_diagram.hpp"
+#include "pdm/solvers/centroidal.hpp"
 
 #if __has_include(<voro++.hh>)
 #include <voro++.hh>
@@ -290,15 +291,9 @@ void pdm_move_2D(benchmark::State& state) {
   const bool repair = state.range(1) != 0;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(2)));
   pdm::PowerDiagram<2> pd(pdm::Box<2>(), sites<2>(state.range(0)).q);
-  auto lloyd = [&]() {
-    pdm::PointList<2> c(std::size_t(pd.size()));
-    for (pdm::Index i = 0; i < pd.size(); ++i) c[std::size_t(i)] = pd.centroid(i);
-    pd.set_sites(c);
-    pd.update();
-  };
-  for (int k = 0; k < 3; ++k) lloyd();
+  for (int k = 0; k < 3; ++k) pdm::lloyd_step(pd);
   const pdm::PointList<2> a(pd.sites().begin(), pd.sites().end());
-  lloyd();
+  pdm::lloyd_step(pd);
   const pdm::PointList<2> b(pd.sites().begin(), pd.sites().end());
   const std::size_t repaired0 = pd.repaired_updates(), staged0 = pd.staged_repairs();
   bool to_a = true;

@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "pdm/solvers/centroidal.hpp"
 #include "support/power_checks.hpp"
 
 using namespace pdm_test;
@@ -221,12 +222,9 @@ template <class Dom>
 void check_lloyd_steps(const Dom& domain, const pdm::PointList<2>& q) {
   pdm::PowerDiagram<2> pd(domain, q);
   for (int step = 0; step < 8; ++step) {
-    pdm::PointList<2> c(q.size());
-    for (Index i = 0; i < pd.size(); ++i) c[std::size_t(i)] = pd.centroid(i);
-    pd.set_sites(c);
-    pd.update();
+    pdm::lloyd_step(pd);
     SCOPED_TRACE("Lloyd step " + std::to_string(step));
-    expect_same_diagram(pd, pdm::PowerDiagram<2>(domain, c), V<2>::Zero());
+    expect_same_diagram(pd, pdm::PowerDiagram<2>(domain, pd.sites()), V<2>::Zero());
   }
   EXPECT_GT(pd.staged_repairs(), 0u) << "Lloyd steps that turn triangles over are repaired in stages";
 }

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <optional>
 
+#include "pdm/solvers/centroidal.hpp"
 #include "support/power_checks.hpp"
 
 using namespace pdm_test;
@@ -122,18 +123,12 @@ TEST(PowerThreads, StagedRepair2DBitwiseIdentical) {
   std::mt19937_64 rng(55);
   const auto q = random_points<2>(20000, pdm::Vec<2>(0, 0), pdm::Vec<2>(1, 1), rng);
   const pdm::PointList<2> qq(q.begin(), q.end());
-  auto lloyd = [](pdm::PowerDiagram<2>& pd) {
-    pdm::PointList<2> c(pd.size());
-    for (pdm::Index i = 0; i < pd.size(); ++i) c[i] = pd.centroid(i);
-    pd.set_sites(c);
-    pd.update();
-  };
   auto staged = [&](int threads) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
     pdm::PowerDiagram<2> pd(pdm::Box<2>(), qq);
-    lloyd(pd);
+    pdm::lloyd_step(pd);
     const std::size_t before = pd.staged_repairs();
-    lloyd(pd);
+    pdm::lloyd_step(pd);
     EXPECT_EQ(pd.staged_repairs(), before + 1) << "a repair in stages";
     return pd;
   };
