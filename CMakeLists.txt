@@ -26,6 +26,9 @@ find_package(TBB REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(PdmCholmod REQUIRED)
 find_package(PdmStb REQUIRED)  # stb_image, for ImageDensity files
+find_package(Ceres 2.1 REQUIRED)  # nonlinear problems: discrete metrics (Ch. 6), masonry shapes (Ch. 7)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)  # the masonry stress QP (7.21)
 
 # --- the library: header-only, one exported target ---------------------------
 add_library(pdm INTERFACE)
@@ -36,6 +39,16 @@ target_include_directories(pdm INTERFACE
 target_compile_features(pdm INTERFACE cxx_std_20)
 target_link_libraries(pdm INTERFACE CGAL::CGAL Eigen3::Eigen TBB::tbb TBB::tbbmalloc Boost::boost pdm::cholmod pdm::stb)
 target_compile_definitions(pdm INTERFACE CGAL_LINKED_WITH_TBB)
+# Modules with dependencies of their own: pdm::metric (metric/, meshing/: Ceres)
+# and pdm::masonry (masonry/: Ceres and IPOPT). The core needs neither.
+add_library(pdm_metric INTERFACE)
+add_library(pdm::metric ALIAS pdm_metric)
+set_target_properties(pdm_metric PROPERTIES EXPORT_NAME metric)
+target_link_libraries(pdm_metric INTERFACE pdm Ceres::ceres)
+add_library(pdm_masonry INTERFACE)
+add_library(pdm::masonry ALIAS pdm_masonry)
+set_target_properties(pdm_masonry PROPERTIES EXPORT_NAME masonry)
+target_link_libraries(pdm_masonry INTERFACE pdm_metric PkgConfig::IPOPT)
 
 # Flags for pdm's own translation units (tests, benchmarks, tools), not for users.
 add_library(pdm_warnings INTERFACE)
@@ -60,11 +73,11 @@ if(PDM_BUILD_TESTS OR PDM_BUILD_EXAMPLES OR PDM_BUILD_BENCHMARKS)
     target_compile_definitions(pdm_instances_${dim} PRIVATE PDM_DIMENSION=${dim})
     target_sources(pdm_instances PRIVATE $<TARGET_OBJECTS:pdm_instances_${dim}>)
   endforeach()
-  target_link_libraries(pdm_instances PUBLIC pdm pdm_warnings)
+  target_link_libraries(pdm_instances PUBLIC pdm pdm_metric pdm_masonry pdm_warnings)
   add_library(pdm::instances ALIAS pdm_instances)
 endif()
 
-install(TARGETS pdm EXPORT pdmTargets)
+install(TARGETS pdm pdm_metric pdm_masonry EXPORT pdmTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT pdmTargets NAMESPACE pdm:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
 install(FILES cmake/FindPdmCholmod.cmake cmake/FindPdmStb.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdm)
