@@ -73,7 +73,7 @@ if(PDM_BUILD_TESTS OR PDM_BUILD_EXAMPLES OR PDM_BUILD_BENCHMARKS)
     target_compile_definitions(pdm_instances_${dim} PRIVATE PDM_DIMENSION=${dim})
     target_sources(pdm_instances PRIVATE $<TARGET_OBJECTS:pdm_instances_${dim}>)
   endforeach()
-  target_link_libraries(pdm_instances PUBLIC pdm pdm_metric pdm_masonry pdm_warnings)
+  target_link_libraries(pdm_instances PUBLIC pdm pdm_warnings)
   add_library(pdm::instances ALIAS pdm_instances)
 endif()
 

@@ -10,7 +10,7 @@ file(GLOB pdm_tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pdm/*.c
 add_executable(pdm_tool ${pdm_tool_sources})
 set_target_properties(pdm_tool PROPERTIES OUTPUT_NAME pdm)
 target_link_libraries(pdm_tool PRIVATE pdm::instances pdm_warnings CLI11::CLI11 PkgConfig::CAIRO
-                      nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
+                      pdm::masonry nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 install(TARGETS pdm_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Small programs a user copies (each one template instantiation).
