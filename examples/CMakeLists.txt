@@ -13,10 +13,11 @@ target_link_libraries(pdm_tool PRIVATE pdm::instances pdm_warnings CLI11::CLI11 
                       pdm::masonry nlohmann_json::nlohmann_json PkgConfig::MUPARSER)
 install(TARGETS pdm_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Small programs a user copies (each one template instantiation).
-file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-foreach(src ${example_sources})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(example_${name} ${src})
-  target_link_libraries(example_${name} PRIVATE pdm::pdm pdm_warnings)
+# Programs a user copies (examples/<name>/: main.cpp and a CMakeLists.txt that
+# also builds on its own against an installed pdm). tests/CMakeLists.txt runs them.
+set(PDM_EXAMPLES power_diagram capacity_on_a_surface your_own_density your_own_complex)
+foreach(example ${PDM_EXAMPLES})
+  add_subdirectory(${example})
+  target_link_libraries(${example} PRIVATE pdm_warnings)
 endforeach()
+set(PDM_EXAMPLES ${PDM_EXAMPLES} PARENT_SCOPE)

@@ -33,5 +33,18 @@ endif()
 
 add_subdirectory(consumer)
 
+# Every example runs and checks its own result (its exit status).
+set(example_args_capacity_on_a_surface ${CMAKE_CURRENT_BINARY_DIR}/example-data/data/meshes/elephant.off)
+set(example_args_your_own_density ${CMAKE_CURRENT_BINARY_DIR}/your_own_density.svg)
+foreach(cgal_tarball /usr/share/doc/libcgal-dev/data.tar.gz /usr/share/doc/libcgal-demo/data.tar.gz)
+  if(EXISTS ${cgal_tarball} AND NOT EXISTS ${example_args_capacity_on_a_surface})
+    file(ARCHIVE_EXTRACT INPUT ${cgal_tarball} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/example-data
+         PATTERNS data/meshes/elephant.off)
+  endif()
+endforeach()
+foreach(example ${PDM_EXAMPLES})
+  add_test(NAME example_${example} COMMAND ${example} ${example_args_${example}})
+endforeach()
+
 add_test(NAME HeadersHaveIncludeGuards
          COMMAND ${CMAKE_COMMAND} -DPDM_SOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/header_guards.cmake)

@@ -1,4 +1,5 @@
-# Installs pdm into a temporary prefix and builds a tiny consumer project
+# Installs pdm into a temporary prefix and builds a tiny consumer project (the
+# README snippet) and the example examples/your_own_complex
 # against it with find_package(pdm) + target_link_libraries(app pdm::pdm).
 add_test(NAME install_and_consume
   COMMAND ${CMAKE_COMMAND}

@@ -18,3 +18,12 @@ run(${WORK}/app-build/app)
 if(NOT last_output MATCHES "total volume 1")
   message(FATAL_ERROR "consumer printed: ${last_output}")
 endif()
+# An example folder, copied as a user would, builds on its own against the install.
+file(COPY ${PDM_SOURCE}/examples/your_own_complex DESTINATION ${WORK})
+run(${CMAKE_COMMAND} -S ${WORK}/your_own_complex -B ${WORK}/example-build -G ${GENERATOR}
+    -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build ${WORK}/example-build)
+run(${WORK}/example-build/your_own_complex)
+if(NOT last_output MATCHES "checks hold")
+  message(FATAL_ERROR "the example printed: ${last_output}")
+endif()
