@@ -18,7 +18,7 @@
 // in diagram updates, density measures, linear algebra), predict_s (weights
 // following the moves of the sites). Where the time goes
 // (diagram, clipping, exact integration, linear solves): run under `perf
-// record` (docs/benchmarks.md).
+// record` (profiles in docs/performance-notes.md).
 //
 //   build/release/bench/bench_stipple --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>

@@ -64,7 +64,8 @@ struct CentroidalOptions {
   /// prediction (the first ones from random points hide ~9% of the sites);
   /// it is taken whole. Stippling 10^6 points: 152 -> 136 Newton steps, 4 ->
   /// 1 restarts; halving every move that hides sites (1 here) gives 130 and 0
-  /// there but 50 instead of 41 at 10^5 (docs/benchmarks.md, session 12).
+  /// there but 50 instead of 41 at 10^5 (docs/performance-notes.md,
+  /// centroidal and Lloyd moves).
   double shorten_moves_hiding = 1e-3;
 };
 

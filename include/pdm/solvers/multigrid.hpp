@@ -138,7 +138,7 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p, const Matrix& pt) {
 /// trip count that is nearly always the same. On the Laplacians of 2D
 /// diagrams (columns of 5-9 entries) the exit of the plain loop is
 /// mispredicted at nearly every column, and the padded product is 1.5 times
-/// faster at 10^6 cells (docs/benchmarks.md, session 13). The products are
+/// faster at 10^6 cells (docs/performance-notes.md, padded columns). The products are
 /// those of the unpadded columns bit for bit (a padding entry adds 0 · v_j,
 /// j an index of the same column), in the same order.
 template <class Scalar, int W>

@@ -274,7 +274,8 @@ class SpdSolver {
   // flops / nnz(L) >= supernodal_switch. CHOLMOD's default switch, 40, takes
   // the supernodal path from ~10^4 sites of a 2D diagram, where on this
   // library's Laplacians the simplicial factorization is still 2-3x faster;
-  // they break even near 200 (~3·10^5 2D sites; docs/benchmarks.md).
+  // they break even near 200 (~3·10^5 2D sites; docs/performance-notes.md,
+  // CHOLMOD).
   struct Cholmod : Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
     Cholmod() {
       this->setMode(Eigen::CholmodSimplicialLLt);
