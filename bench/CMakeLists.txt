@@ -11,3 +11,7 @@ foreach(src ${bench_sources})
     target_include_directories(${name} SYSTEM PRIVATE /usr/include/voro++)
   endif()
 endforeach()
+# bench_meshing solves with Ceres (pdm::metric).
+if(TARGET bench_meshing)
+  target_link_libraries(bench_meshing PRIVATE pdm::metric)
+endif()

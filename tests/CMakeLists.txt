@@ -30,6 +30,10 @@ endforeach()
 if(TARGET test_io AND TARGET pdm_tool)
   add_dependencies(test_io pdm_tool)
 endif()
+pdm_add_test_folder(meshing pdm::metric)
+if(TARGET test_meshing AND TARGET pdm_tool)
+  add_dependencies(test_meshing pdm_tool)
+endif()
 
 add_subdirectory(consumer)
 
