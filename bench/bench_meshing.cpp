@@ -6,8 +6,8 @@
 //   inside_before / inside_after   share of dual vertices inside their triangle
 //                                  (circumcentric input / optimized)
 //   min_angle_before / _after      smallest angle, degrees
-//   max_distance, mean_distance    vertices and face centroids to the input
-//                                  surface, over its bounding-box diagonal
+//   max_vertex_distance, max/mean_centroid_distance   to the input surface,
+//                                  over its bounding-box diagonal
 //   residual_before / _after       max tangency residual (incircle)
 //
 //   ./bench_meshing --benchmark_counters_tabular=true
@@ -27,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 namespace mesh = pdm::meshing;
 
-const char* const kMeshes[] = {"hand.off", "elephant.off", "mesh_with_border.off", "knot1.off", "eight.off"};
+const char* const kMeshes[] = {"sphere.off", "eight.off", "mesh_with_border.off", "hand.off"};
 
 std::string cgal_mesh(const std::string& name) {
   const fs::path dir = fs::read_symlink("/proc/self/exe").parent_path() / "cgal-data";
@@ -39,17 +39,13 @@ std::string cgal_mesh(const std::string& name) {
   return (dir / "data" / "meshes" / name).string();
 }
 
-pdm::SurfaceMesh<> moved(const pdm::SurfaceMesh<>& m, const pdm::PointList<3>& p) {
-  return pdm::SurfaceMesh<>(p, std::vector<pdm::SurfaceMesh<>::Face>(m.faces().begin(), m.faces().end()));
-}
-
 void BM_Optimize(benchmark::State& state, mesh::DualTarget target) {
   const std::string name = kMeshes[state.range(0)];
   const auto input = pdm::read_surface_mesh(cgal_mesh(name));
   state.SetLabel(name);
   mesh::DualMeshResult r;
   for (auto _ : state) r = mesh::optimize_dual_mesh(input, target);
-  const auto out = moved(input, r.positions);
+  const pdm::SurfaceMesh<> out(r.positions, r.faces);
   const mesh::SurfaceConstraint surface(input);
   const auto d = mesh::surface_distance(out, surface);
   state.counters["vertices"] = double(input.num_vertices());
@@ -58,8 +54,9 @@ void BM_Optimize(benchmark::State& state, mesh::DualTarget target) {
   state.counters["converged"] = r.converged;
   state.counters["min_angle_before"] = mesh::smallest_angle_degrees(input);
   state.counters["min_angle_after"] = mesh::smallest_angle_degrees(out);
-  state.counters["max_distance"] = d.max;
-  state.counters["mean_distance"] = d.mean;
+  state.counters["max_vertex_distance"] = d.max_vertex;
+  state.counters["max_centroid_distance"] = d.max_centroid;
+  state.counters["mean_centroid_distance"] = d.mean_centroid;
   if (target == mesh::DualTarget::barycenter) {
     state.counters["inside_before"] = mesh::share_of_dual_vertices_inside(pdm::WeightedTriangulation<>(input));
     state.counters["inside_after"] = mesh::share_of_dual_vertices_inside(pdm::WeightedTriangulation<>(out, r.weights));
@@ -72,8 +69,8 @@ void BM_Optimize(benchmark::State& state, mesh::DualTarget target) {
 void BM_WellCentered(benchmark::State& state) { BM_Optimize(state, mesh::DualTarget::barycenter); }
 void BM_Incircle(benchmark::State& state) { BM_Optimize(state, mesh::DualTarget::incenter); }
 
-BENCHMARK(BM_WellCentered)->DenseRange(0, 4)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_Incircle)->DenseRange(0, 4)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_WellCentered)->DenseRange(0, 3)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Incircle)->DenseRange(0, 3)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -50,9 +50,9 @@ inline MeshingRun run_meshing(const MeshingArgs& a, pdm::meshing::DualTarget tar
   MeshingRun r{pdm::read_surface_mesh(a.mesh), {}, {}};
   pdm::meshing::DualMeshOptions o;
   o.max_iterations = a.iterations;
-  r.result = pdm::meshing::optimize_dual_mesh(r.input, target, o);
-  r.output = pdm::SurfaceMesh<>(r.result.positions,
-                                std::vector<pdm::SurfaceMesh<>::Face>(r.input.faces().begin(), r.input.faces().end()));
+  r.result = target == pdm::meshing::DualTarget::barycenter ? pdm::meshing::well_centered_mesh(r.input, o)
+                                                             : pdm::meshing::optimize_dual_mesh(r.input, target, o);
+  r.output = pdm::SurfaceMesh<>(r.result.positions, r.result.faces);
   pdm::write_surface_mesh(a.out, r.output);
   return r;
 }
@@ -73,8 +73,10 @@ inline void report_run(const std::string& energy_name, const MeshingRun& r) {
   std::cerr << "pdm: " << r.input.num_vertices() << " vertices, " << r.input.num_faces() << " faces\n"
             << "pdm: smallest angle " << format_number_short(pdm::meshing::smallest_angle_degrees(r.input)) << " -> "
             << format_number_short(pdm::meshing::smallest_angle_degrees(r.output)) << " degrees\n"
-            << "pdm: distance to the input surface (vertices and face centroids, over the bbox diagonal): max "
-            << format_number_short(d.max) << ", mean " << format_number_short(d.mean) << "\n"
+            << "pdm: distance to the input surface over its bbox diagonal: vertices max "
+            << format_number_short(d.max_vertex) << ", mean " << format_number_short(d.mean_vertex)
+            << "; face centroids max " << format_number_short(d.max_centroid) << ", mean "
+            << format_number_short(d.mean_centroid) << "\n"
             << "pdm: L-BFGS " << s.iterations << " iterations, " << s.evaluations << " Poisson solves (6.19), "
             << energy_name << " " << format_number_short(s.initial_energy) << " -> "
             << format_number_short(s.final_energy) << ", " << format_number_short(s.seconds) << " s"

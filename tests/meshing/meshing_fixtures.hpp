@@ -59,35 +59,6 @@ inline pdm::SurfaceMesh<> spherical_cap(int rings, double R = 1.5) {
   return pdm::SurfaceMesh<>(std::move(p), std::move(f));
 }
 
-/// Torus of radii R (center line) and r (tube): nu x nv vertices,
-/// alternating diagonals (or all the same way: every vertex of valence 6);
-/// the tube radius varies by `wobble` around the center line so that the
-/// shape has no rotational symmetry.
-inline pdm::SurfaceMesh<> torus(int nu, int nv, double R = 1, double r = 0.4, double wobble = 0.1,
-                                bool alternate = true) {
-  pdm::PointList<3> p;
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
-      const double rr = r * (1 + wobble * std::cos(u));
-      p.emplace_back((R + rr * std::cos(v)) * std::cos(u), (R + rr * std::cos(v)) * std::sin(u), rr * std::sin(v));
-    }
-  Faces f;
-  auto id = [&](int i, int j) { return Index(((i + nu) % nu) * nv + (j + nv) % nv); };
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
-      if (!alternate || (i + j) % 2 == 0) {
-        f.push_back({a, b, c});
-        f.push_back({a, c, d});
-      } else {
-        f.push_back({a, b, d});
-        f.push_back({b, c, d});
-      }
-    }
-  return pdm::SurfaceMesh<>(std::move(p), std::move(f));
-}
-
 /// Every vertex moved by `fraction` of its shortest edge in a random direction.
 inline pdm::PointList<3> jittered(const pdm::SurfaceMesh<>& m, double fraction, unsigned seed = 3) {
   std::vector<double> shortest(m.num_vertices(), 1e300);
@@ -103,6 +74,12 @@ inline pdm::PointList<3> jittered(const pdm::SurfaceMesh<>& m, double fraction, 
 /// The mesh with the same faces at other positions.
 inline pdm::SurfaceMesh<> moved(const pdm::SurfaceMesh<>& m, std::span<const V3> p) {
   return pdm::SurfaceMesh<>(pdm::PointList<3>(p.begin(), p.end()), Faces(m.faces().begin(), m.faces().end()));
+}
+
+/// The mesh a meshing optimization returned (its connectivity may be flipped).
+template <class Result>
+pdm::SurfaceMesh<> result_mesh(const Result& r) {
+  return pdm::SurfaceMesh<>(r.positions, r.faces);
 }
 
 }  // namespace pdm_test

@@ -70,6 +70,7 @@ TEST_F(MeshingTool, BadInputExitsOneNamingTheProblem) {
   pdm::write_surface_mesh((dir / "ok.off").string(), icosphere(0));
   struct Case {
     std::string args, message;
+    bool cli_error = false;  // CLI11's own parse errors exit with its codes (not 0)
   };
   const Case cases[] = {
       {"wellcentered nonmanifold.off -o o.off", "non-manifold edge (0, 1)"},
@@ -83,11 +84,15 @@ TEST_F(MeshingTool, BadInputExitsOneNamingTheProblem) {
       {"wellcentered ok.off --iterations -3 -o o.off", "--iterations -3"},
       {"incircle ok.off -o missing_dir/o.off", "cannot write"},
       {"wellcentered ok.off -o o.off --weights missing_dir/w.txt", "cannot write 'missing_dir/w.txt'"},
-      {"incircle ok.off", "--out is required"},
+      {"incircle ok.off", "--out is required", true},
+      {"wellcentered ok.off --iterations many -o o.off", "--iterations", true},
   };
   for (const auto& c : cases) {
     const auto r = run(c.args);
-    EXPECT_EQ(r.status, 1) << c.args << "\n" << r.err;
+    if (c.cli_error)
+      EXPECT_NE(r.status, 0) << c.args << "\n" << r.err;
+    else
+      EXPECT_EQ(r.status, 1) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
   }
 }

@@ -67,28 +67,23 @@ TEST(DualEnergy, GradientsMatchCentralDifferences) {
       auto w = random_weights(m.num_vertices(), 0.01, 13);
       std::vector<double> gx(x.size()), gw(w.size());
       e.value(x, w, gx, gw);
-      const double h = 1e-6;
+      // largest |central difference − gradient| over the entries of `arg`, and the largest |gradient|
+      auto check = [&](std::vector<double>& arg, const std::vector<double>& grad, double& worst, double& scale) {
+        const double h = 1e-6;
+        for (std::size_t k = 0; k < arg.size(); ++k) {
+          const double a0 = arg[k];
+          arg[k] = a0 + h;
+          const double fp = e.value(x, w);
+          arg[k] = a0 - h;
+          const double fm = e.value(x, w);
+          arg[k] = a0;
+          worst = std::max(worst, std::abs((fp - fm) / (2 * h) - grad[k]));
+          scale = std::max(scale, std::abs(grad[k]));
+        }
+      };
       double worst_x = 0, scale_x = 0, worst_w = 0, scale_w = 0;
-      for (std::size_t k = 0; k < x.size(); ++k) {
-        const double x0 = x[k];
-        x[k] = x0 + h;
-        const double fp = e.value(x, w);
-        x[k] = x0 - h;
-        const double fm = e.value(x, w);
-        x[k] = x0;
-        worst_x = std::max(worst_x, std::abs((fp - fm) / (2 * h) - gx[k]));
-        scale_x = std::max(scale_x, std::abs(gx[k]));
-      }
-      for (std::size_t k = 0; k < w.size(); ++k) {
-        const double w0 = w[k];
-        w[k] = w0 + h;
-        const double fp = e.value(x, w);
-        w[k] = w0 - h;
-        const double fm = e.value(x, w);
-        w[k] = w0;
-        worst_w = std::max(worst_w, std::abs((fp - fm) / (2 * h) - gw[k]));
-        scale_w = std::max(scale_w, std::abs(gw[k]));
-      }
+      check(x, gx, worst_x, scale_x);
+      check(w, gw, worst_w, scale_w);
       EXPECT_LT(worst_x, 1e-7 * scale_x) << int(t);
       EXPECT_LT(worst_w, 1e-7 * scale_w) << int(t);
       EXPECT_GT(scale_x, 0);

@@ -66,8 +66,10 @@ TEST(Quality, SurfaceDistanceOfAnOffsetCopy) {
   pdm::PointList<3> p(m.positions().begin(), m.positions().end());
   for (auto& q : p) q[2] += 0.01 * std::sqrt(2.0);  // the bbox diagonal is sqrt(2)
   const auto d = mesh::surface_distance(moved(m, p), surface);
-  EXPECT_NEAR(d.max, 0.01, 1e-12);
-  EXPECT_NEAR(d.mean, 0.01, 1e-12);
+  EXPECT_NEAR(d.max_vertex, 0.01, 1e-12);
+  EXPECT_NEAR(d.mean_vertex, 0.01, 1e-12);
+  EXPECT_NEAR(d.max_centroid, 0.01, 1e-12);
+  EXPECT_NEAR(d.mean_centroid, 0.01, 1e-12);
 }
 
 TEST(Quality, ConstraintKindsFollowTheInputBoundary) {

@@ -26,8 +26,6 @@
 #include <ceres/manifold.h>
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <memory>
 #include <span>
@@ -35,6 +33,7 @@
 #include <vector>
 
 #include "pdm/meshing/dual_energy.hpp"
+#include "pdm/meshing/edge_flips.hpp"
 #include "pdm/meshing/surface_constraint.hpp"
 
 namespace pdm::meshing {
@@ -57,10 +56,16 @@ struct DualMeshOptions {
   /// Keep the vertices on the input surface (default); false lets them move
   /// freely in space (the fold test still compares with the input's normals).
   bool stay_on_surface = true;
+  /// well_centered_mesh only: flip the input's non-Delaunay edges between
+  /// nearly coplanar faces first (edge_flips.hpp), so that caps do not fold.
+  bool flip_non_delaunay_edges = true;
+  /// Ceres' progress, one line per iteration, on stdout.
+  bool progress = false;
 };
 
 struct DualMeshResult {
   PointList<3> positions;       ///< optimized vertex positions (on the input surface)
+  std::vector<SurfaceMesh<>::Face> faces;  ///< their connectivity (the input's, unless flipped)
   std::vector<double> weights;  ///< (6.19) optimal weights at those positions, 0 at pinned vertices
   double initial_energy = 0;    ///< S at the start (with its optimal weights), input units
   double final_energy = 0;
@@ -156,16 +161,12 @@ class ReducedEnergy final : public ceres::FirstOrderFunction {
   bool Evaluate(const double* p, double* cost, double* gradient) const override {
     const std::span<const double> x(p, std::size_t(NumParameters()));
     ++evaluations_;
-    if (const Index bf = first_bad_face(e_, c_, x); bf >= 0) {
-      if (std::getenv("PDM_MESHING_DEBUG")) std::fprintf(stderr, "bad face %ld\n", long(bf));
-      return false;
-    }
+    if (first_bad_face(e_, c_, x) >= 0) return false;
     std::span<double> g;
     if (gradient) g = std::span<double>(gradient, std::size_t(NumParameters()));
     try {
       *cost = e_.reduced(x, g) / scale_;
     } catch (const numerical_error&) {
-      if (std::getenv("PDM_MESHING_DEBUG")) std::fprintf(stderr, "factorization failed\n");
       return false;
     }
     for (double& gi : g) gi /= scale_;
@@ -205,7 +206,7 @@ inline ceres::GradientProblemSolver::Options solver_options(const DualMeshOption
   s.min_line_search_step_size = 1e-30;
   s.max_num_line_search_step_size_iterations = 60;
   s.update_state_every_iteration = true;  // keeps the last accepted iterate when a line search fails
-  s.minimizer_progress_to_stdout = std::getenv("PDM_MESHING_PROGRESS") != nullptr;
+  s.minimizer_progress_to_stdout = o.progress;
   s.logging_type = s.minimizer_progress_to_stdout ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   return s;
 }
@@ -251,11 +252,12 @@ inline std::pair<Rounds, ceres::GradientProblemSolver::Summary> minimize(DualEne
 /// Minimizes S (target: barycenter = S_b, incenter = S_i) over positions on
 /// the surface `input` and weights (6.19), from `start` positions (default:
 /// the input's; others are first projected onto the input surface). The
-/// connectivity is the input's. Throws invalid_input for bad options, a
+/// connectivity is `faces` (default: the input's) on the input's vertices. Throws invalid_input for bad options, a
 /// start of the wrong size or non-finite, or a start that folds or
 /// degenerates a triangle.
 inline DualMeshResult optimize_dual_mesh(const SurfaceMesh<>& input, DualTarget target, const DualMeshOptions& options = {},
-                                         std::span<const Vec<3>> start = {}) {
+                                         std::span<const Vec<3>> start = {},
+                                         std::span<const SurfaceMesh<>::Face> faces = {}) {
   detail::check_options(options);
   const auto t0 = std::chrono::steady_clock::now();
   const Index n = input.num_vertices();
@@ -275,7 +277,8 @@ inline DualMeshResult optimize_dual_mesh(const SurfaceMesh<>& input, DualTarget 
   for (Index v = 0; v < n; ++v) unit_points[v] = DualEnergy::point(unit_input, v);
   const SurfaceMesh<> unit_mesh(unit_points, std::vector<SurfaceMesh<>::Face>(input.faces().begin(), input.faces().end()));
   const SurfaceConstraint constraint(unit_mesh, options.corner_angle_degrees);
-  DualEnergy energy(unit_mesh, target);
+  if (faces.empty()) faces = input.faces();
+  DualEnergy energy(SurfaceMesh<>(unit_points, std::vector<SurfaceMesh<>::Face>(faces.begin(), faces.end())), target);
 
   std::vector<double> x = start.empty() ? unit_input : detail::normalized(start, center, scale);
   if (options.stay_on_surface)
@@ -292,6 +295,7 @@ inline DualMeshResult optimize_dual_mesh(const SurfaceMesh<>& input, DualTarget 
   const double s4 = scale * scale * scale * scale;  // S scales as area x length²
   r.initial_energy = f0 * s4;
   r.final_energy = f1 * s4;
+  r.faces.assign(faces.begin(), faces.end());
   r.positions.resize(n);
   for (Index v = 0; v < n; ++v) r.positions[v] = center + scale * DualEnergy::point(x, v);
   r.weights.resize(n);
@@ -307,7 +311,9 @@ inline DualMeshResult optimize_dual_mesh(const SurfaceMesh<>& input, DualTarget 
 
 /// Well-centered mesh (6.5.1): S_b (6.18a) over positions and weights.
 inline DualMeshResult well_centered_mesh(const SurfaceMesh<>& input, const DualMeshOptions& options = {}) {
-  return optimize_dual_mesh(input, DualTarget::barycenter, options);
+  if (!options.flip_non_delaunay_edges) return optimize_dual_mesh(input, DualTarget::barycenter, options);
+  const SurfaceMesh<> flipped = flip_non_delaunay_edges(input);
+  return optimize_dual_mesh(input, DualTarget::barycenter, options, {}, flipped.faces());
 }
 /// Incircle packing (6.5.2): S_i (6.20) over positions and weights.
 inline DualMeshResult incircle_packing(const SurfaceMesh<>& input, const DualMeshOptions& options = {},

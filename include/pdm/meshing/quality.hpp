@@ -13,7 +13,7 @@
 //                                  length (l_ij + l_ik − l_jk)/2 at vertex i,
 //                                  averaged over its triangles (l_ij = r_i + r_j
 //                                  exactly when every residual is 0)
-//   surface_distance               distances of the vertices and face
+//   surface_distance               distances of the vertices and of the face
 //                                  centroids to the input surface
 #include <algorithm>
 #include <cmath>
@@ -88,21 +88,24 @@ inline std::vector<double> sphere_radii(const SurfaceMesh<>& mesh) {
 }
 
 struct SurfaceDistance {
-  double max = 0, mean = 0;  ///< relative to the bounding-box diagonal of the input surface
+  /// Relative to the bounding-box diagonal of the input surface: the
+  /// vertices (0 up to rounding when they were kept on the surface) and the
+  /// face centroids (how far the triangles leave a curved input).
+  double max_vertex = 0, mean_vertex = 0, max_centroid = 0, mean_centroid = 0;
 };
 /// Distances of the vertices and face centroids of `mesh` to the input surface.
 inline SurfaceDistance surface_distance(const SurfaceMesh<>& mesh, const SurfaceConstraint& input) {
   SurfaceDistance d;
-  Index count = 0;
-  auto add = [&](const Vec<3>& x) {
+  auto add = [&](const Vec<3>& x, double& max, double& sum) {
     const double r = input.distance(x) / input.bbox_diagonal();
-    d.max = std::max(d.max, r);
-    d.mean += r;
-    ++count;
+    max = std::max(max, r);
+    sum += r;
   };
-  for (const auto& p : mesh.positions()) add(p);
-  for (const auto& t : mesh.faces()) add((mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3);
-  d.mean /= double(count);
+  for (const auto& p : mesh.positions()) add(p, d.max_vertex, d.mean_vertex);
+  for (const auto& t : mesh.faces())
+    add((mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3, d.max_centroid, d.mean_centroid);
+  d.mean_vertex /= double(mesh.num_vertices());
+  d.mean_centroid /= double(mesh.num_faces());
   return d;
 }
 
