@@ -1,6 +1,7 @@
 // Well-centered meshes (thesis 6.5.1, S_b) and incircle packing (6.5.2, S_i)
 // on CGAL's data meshes (Debian libcgal-demo, extracted next to the binary):
-// the time of one optimization with the default options (L-BFGS memory 5,
+// the time of one optimization with the default options (well-centered:
+// Delaunay flips first; L-BFGS memory 5,
 // at most 200 iterations, function tolerance 1e-10), its iterations and
 // Poisson solves, and the quality numbers as counters:
 //   inside_before / inside_after   share of dual vertices inside their triangle
@@ -44,7 +45,8 @@ void BM_Optimize(benchmark::State& state, mesh::DualTarget target) {
   const auto input = pdm::read_surface_mesh(cgal_mesh(name));
   state.SetLabel(name);
   mesh::DualMeshResult r;
-  for (auto _ : state) r = mesh::optimize_dual_mesh(input, target);
+  for (auto _ : state)
+    r = target == mesh::DualTarget::barycenter ? mesh::well_centered_mesh(input) : mesh::optimize_dual_mesh(input, target);
   const pdm::SurfaceMesh<> out(r.positions, r.faces);
   const mesh::SurfaceConstraint surface(input);
   const auto d = mesh::surface_distance(out, surface);
