@@ -40,7 +40,7 @@ TEST(WellCentered, EveryDualVertexInsideOnAJitteredPlanarGrid) {
 }
 
 // The issue asks for >= 99% on CGAL's hand; this implementation reaches
-// about 82% (docs/meshing.md, "Known limits"): L-BFGS stalls where a thin
+// about 80% (docs/meshing.md, "Known limits"): L-BFGS stalls where a thin
 // triangle is about to fold. What is tested is what holds: positions and
 // weights beat the circumcentric dual and the weights alone (Mullen et al.),
 // and the vertices stay on the input surface (the face centroids of the
