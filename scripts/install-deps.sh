@@ -5,7 +5,7 @@ pkgs=(build-essential cmake ninja-build ccache git pkg-config
       libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libceres-dev libboost-dev libtbb-dev
       libsuitesparse-dev libgtest-dev libgmock-dev libbenchmark-dev voro++-dev
       libstb-dev libcairo2-dev libcli11-dev libcgal-demo
-      nlohmann-json3-dev libmuparser-dev coinor-libipopt-dev
+      nlohmann-json3-dev libmuparser-dev coinor-libipopt-dev libexpat1-dev
       libopenblas0-serial)  # BLAS of CHOLMOD's supernodal Cholesky (Debian's alternatives prefer
                             # it to ATLAS): 1.25x faster; serial, as threaded BLAS fights TBB
 missing=()

@@ -30,6 +30,11 @@ endforeach()
 if(TARGET test_io AND TARGET pdm_tool)
   add_dependencies(test_io pdm_tool)
 endif()
+# tests/io reads back the tool's VTK XML files with expat (a conforming XML parser).
+find_package(EXPAT REQUIRED)
+if(TARGET test_io)
+  target_link_libraries(test_io PRIVATE EXPAT::EXPAT)
+endif()
 
 add_subdirectory(consumer)
 

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cell_drawing.hpp"
 #include "common.hpp"
 #include "pdm/power/power_diagram.hpp"
 
@@ -25,16 +26,7 @@ struct DiagramOptions {
 };
 
 using Diagram = pdm::PowerDiagram<2>;
-using Point = pdm::Vec<2>;
-
-/// World (y up) to picture coordinates (y down), with a margin.
-struct View {
-  Point lower;
-  double scale = 1, margin = 0, width = 0, height = 0;
-  std::array<double, 2> operator()(const Point& p) const {
-    return {margin + (p[0] - lower[0]) * scale, height - margin - (p[1] - lower[1]) * scale};
-  }
-};
+using Point = Point2;
 
 /// Pastel colour ramp for t in [0, 1] (low weights blue, high weights orange).
 std::array<double, 3> ramp(double t) {
@@ -48,23 +40,6 @@ std::array<double, 3> ramp(double t) {
   return c;
 }
 
-void polygon_path(cairo_t* cr, const View& v, const std::vector<Point>& poly, const Point& shift) {
-  for (std::size_t k = 0; k < poly.size(); ++k) {
-    const auto p = v(poly[k] + shift);
-    (k == 0 ? cairo_move_to : cairo_line_to)(cr, p[0], p[1]);
-  }
-  cairo_close_path(cr);
-}
-
-using Ring = std::vector<Point>;
-/// The rings of a non-convex polygon domain, or null.
-const std::vector<Ring>* domain_rings([[maybe_unused]] const pdm::AnyDomain<2>& d) {
-#if PDM_TOOL_HAS_POLYGON2
-  if (const auto* p = std::get_if<pdm::Polygon2>(&d)) return &p->rings();
-#endif
-  return nullptr;
-}
-
 /// Draws the diagram: cells filled by weight, edges, the domain boundary,
 /// sites, circles of radius sqrt(w) for positive weights, hidden sites as red crosses.
 void draw(cairo_t* cr, const Diagram& pd, const View& v) {
@@ -73,31 +48,11 @@ void draw(cairo_t* cr, const Diagram& pd, const View& v) {
   cairo_paint(cr);
 
   const bool periodic = std::holds_alternative<pdm::PeriodicBox<2>>(pd.domain());
-  const Point lower = std::visit([](const auto& d) { return Point(d.lower()); }, pd.domain());
-  const Point upper = std::visit([](const auto& d) { return Point(d.upper()); }, pd.domain());
-  const Point period = upper - lower;
-  auto domain_rect = [&] {
-    const auto a = v(lower), b = v(upper);
-    cairo_rectangle(cr, a[0], b[1], b[0] - a[0], a[1] - b[1]);
-  };
   // A periodic cell may stick out of the box: draw its translates, clipped.
-  std::vector<Point> shifts{Point::Zero()};
-  if (periodic)
-    for (int a = -1; a <= 1; ++a)
-      for (int b = -1; b <= 1; ++b)
-        if (a || b) shifts.push_back(Point(a * period[0], b * period[1]));
+  const std::vector<Point> shifts = periodic_shifts(pd.domain());
   const auto* rings = domain_rings(pd.domain());
-  auto rings_path = [&] {
-    for (const auto& r : *rings) polygon_path(cr, v, r, Point::Zero());
-  };
   cairo_save(cr);
-  domain_rect();
-  cairo_clip(cr);
-  if (rings) {  // cell_polygon is the cell before the non-convex clip
-    rings_path();
-    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
-    cairo_clip(cr);
-  }
+  clip_to_domain(cr, v, pd.domain());
 
   const auto w = pd.weights();
   const double w_min = *std::min_element(w.begin(), w.end()), w_max = *std::max_element(w.begin(), w.end());
@@ -143,12 +98,12 @@ void draw(cairo_t* cr, const Diagram& pd, const View& v) {
     const double dash = 6 * px;
     cairo_set_dash(cr, &dash, 1, 0);
     cairo_set_line_width(cr, 1.5 * px);
-    domain_rect();
+    domain_box_path(cr, v, pd.domain());
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
   } else if (rings) {
     cairo_set_line_width(cr, 2.5 * px);
-    rings_path();
+    rings_path(cr, v, *rings);
     cairo_stroke(cr);
   } else {
     cairo_set_line_width(cr, 2.5 * px);
@@ -184,10 +139,6 @@ void draw(cairo_t* cr, const Diagram& pd, const View& v) {
   }
 }
 
-void check(cairo_status_t status, const std::string& path) {
-  if (status != CAIRO_STATUS_SUCCESS) throw user_error("cannot write " + path + ": " + cairo_status_to_string(status));
-}
-
 void write_picture(const Diagram& pd, const View& v, const std::string& path) {
   const auto dot = path.rfind('.');
   std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
@@ -202,15 +153,15 @@ void write_picture(const Diagram& pd, const View& v, const std::string& path) {
   else
     throw user_error("-o " + path + ": unknown picture format (use .svg, .png or .pdf)");
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> guard(surface, cairo_surface_destroy);
-  check(cairo_surface_status(surface), path);
+  check_cairo(cairo_surface_status(surface), path);
   cairo_t* cr = cairo_create(surface);
   draw(cr, pd, v);
   const cairo_status_t drawn = cairo_status(cr);
   cairo_destroy(cr);
-  check(drawn, path);
-  if (ext == "png") check(cairo_surface_write_to_png(surface, path.c_str()), path);
+  check_cairo(drawn, path);
+  if (ext == "png") check_cairo(cairo_surface_write_to_png(surface, path.c_str()), path);
   cairo_surface_finish(surface);
-  check(cairo_surface_status(surface), path);
+  check_cairo(cairo_surface_status(surface), path);
 }
 
 void run_diagram(const DiagramOptions& opt) {
@@ -223,15 +174,7 @@ void run_diagram(const DiagramOptions& opt) {
   const auto pd = with_site_lines(table, [&] { return Diagram(domain, sites, table.weights); });
   const auto t1 = clock::now();
 
-  const Point lower = std::visit([](const auto& d) { return Point(d.lower()); }, domain);
-  const Point upper = std::visit([](const auto& d) { return Point(d.upper()); }, domain);
-  const Point extent = upper - lower;
-  View v;
-  v.lower = lower;
-  v.margin = 0.03 * opt.size;
-  v.scale = (opt.size - 2 * v.margin) / extent.maxCoeff();
-  v.width = std::round(extent[0] * v.scale + 2 * v.margin);
-  v.height = std::round(extent[1] * v.scale + 2 * v.margin);
+  const View v = fit_view(domain, opt.size);
   for (const auto& path : opt.outputs) write_picture(pd, v, path);
   const auto t2 = clock::now();
 
@@ -284,7 +227,7 @@ void setup(CLI::App& app) {
       ->type_name("FILE")
       ->capture_default_str();
   sub->add_option("--size", opt->size, "width of the larger side in pixels (points for SVG/PDF)")
-      ->check(CLI::Range(64, 16384))
+      ->check_cairo(CLI::Range(64, 16384))
       ->capture_default_str();
   sub->callback([opt] {
     const auto limit = limit_threads(opt->threads);
