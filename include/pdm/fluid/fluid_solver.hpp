@@ -20,8 +20,10 @@
 //   no slip                        tangential velocity removed at the cells
 //                                  touching the boundary parts listed
 //
-// L is the Laplacian -Δ/V (the staggered Laplacian 2.17 divided by the cell
-// volumes, so that L f ≈ ∇²f pointwise); D, G, Δ are the generic operators
+// G is -diag(V̄)^-1 D^T (2.15 with the particles' volumes V̄ = V up to the
+// capacity tolerance: momentum is then conserved to rounding).
+// L is the Laplacian -diag(V̄)^-1 Δ (the staggered Laplacian 2.17 divided by
+// the volumes, so that L f ≈ ∇²f pointwise; Σ V̄ L f = 0); D, G, Δ are the generic operators
 // of operators/operators.hpp on the diagram.
 #include <array>
 #include <functional>
@@ -137,6 +139,7 @@ class FluidSolver {
   void recenter_sites(FluidStepReport<D>& report);
   void diffuse_heat(double dt);
   void apply_no_slip();
+  SparseMatrix<double> particle_gradient(const SparseMatrix<double>& div) const;
 
   FluidParticles<D> p_;
   FluidOptions<D> options_;

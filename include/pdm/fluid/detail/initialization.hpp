@@ -1,4 +1,108 @@
 #ifndef PDM_FLUID_DETAIL_INITIALIZATION_HPP
 #define PDM_FLUID_DETAIL_INITIALIZATION_HPP
-// Implementation (in progress).
+// Initial power particles (4.4.1, 4.4.7); see fluid/particles.hpp.
+#include "pdm/density/function.hpp"
+#include "pdm/density/uniform.hpp"
+#include "pdm/power/power_diagram.hpp"
+#include "pdm/sampling/blue_noise.hpp"
+#include "pdm/sampling/initial_points.hpp"
+#include "pdm/solvers/capacity.hpp"
+#include "pdm/solvers/centroidal.hpp"
+
+namespace pdm {
+
+namespace detail {
+inline void check_field(double value, Index i, const char* name, bool positive) {
+  if (!std::isfinite(value) || (positive && !(value > 0)))
+    throw invalid_input("fluid particles: the " + std::string(name) + " of particle " + std::to_string(i) + " is " +
+                        std::to_string(value) + (positive ? " (must be positive and finite)" : " (must be finite)"));
+}
+template <int D>
+double domain_volume(const AnyDomain<D>& domain) {
+  return std::visit([](const auto& d) { return double(d.volume()); }, domain);
+}
+}  // namespace detail
+
+template <int D>
+FluidParticles<D> particles_at(const AnyDomain<D>& domain, PointList<D> positions, const FluidFields<D>& fields,
+                               std::vector<double> volumes, std::vector<double> weights) {
+  const Index n = Index(positions.size());
+  if (n < 1) throw invalid_input("fluid particles: no particles");
+  if (volumes.empty()) volumes.assign(n, detail::domain_volume<D>(domain) / double(n));
+  if (weights.empty()) weights.assign(n, 0.0);
+  if (Index(volumes.size()) != n || Index(weights.size()) != n)
+    throw invalid_input("fluid particles: " + std::to_string(volumes.size()) + " volumes and " +
+                        std::to_string(weights.size()) + " weights for " + std::to_string(n) + " particles");
+  FluidParticles<D> p;
+  p.velocity.resize(n);
+  p.mass.resize(n), p.density.resize(n), p.temperature.resize(n), p.phase.resize(n), p.compressible.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    const Vec<D>& x = positions[i];
+    if (!is_finite(x)) throw invalid_input("fluid particles: particle " + std::to_string(i) + " has a non-finite position");
+    p.velocity[i] = fields.velocity ? fields.velocity(x) : Vec<D>::Zero();
+    for (int k = 0; k < D; ++k) detail::check_field(p.velocity[i][k], i, "velocity", false);
+    p.density[i] = fields.density ? fields.density(x) : 1.0;
+    detail::check_field(p.density[i], i, "density", true);
+    detail::check_field(volumes[i], i, "volume", true);
+    detail::check_field(weights[i], i, "weight", false);
+    p.temperature[i] = fields.temperature ? fields.temperature(x) : 0.0;
+    detail::check_field(p.temperature[i], i, "temperature", false);
+    p.phase[i] = fields.phase ? fields.phase(x) : 0;
+    p.compressible[i] = fields.compressible ? char(fields.compressible(x)) : char(0);
+    p.mass[i] = p.density[i] * volumes[i];  // m_i = ρ_i V̄_i
+  }
+  p.position = std::move(positions);
+  p.target_volume = std::move(volumes);
+  p.weight = std::move(weights);
+  p.rest_density = p.density;
+  p.pressure.assign(n, 0.0);
+  return p;
+}
+
+/// Random sites, then `alternations` Lloyd steps each followed by a capacity
+/// solve to |Ω|/n (Algorithm 1's loop without regularity breaking; thesis
+/// 4.4.1: 5-10 alternations), and a final tight capacity solve.
+template <int D>
+FluidParticles<D> centroidal_particles(const AnyDomain<D>& domain, Index n, const FluidFields<D>& fields,
+                                       const FluidInitOptions& options) {
+  if (n < 1) throw invalid_input("centroidal_particles: the number of particles must be positive, got " + std::to_string(n));
+  PowerDiagram<D> pd(domain, initial_points<D>(domain, Uniform{}, n, options.seed));
+  CentroidalOptions co;
+  co.method = CentroidalMethod::lloyd;
+  co.enforce_capacities = true;
+  co.max_iterations = options.alternations;
+  co.gradient_tolerance = 0;  // all the alternations
+  co.capacity.tolerance = 1e-3;
+  CapacityState<D> state;
+  centroidal(pd, Uniform{}, co, state);
+  CapacityOptions tight;
+  tight.tolerance = options.capacity_tolerance;
+  solve_equal_capacities(pd, Uniform{}, tight);
+  return particles_at<D>(domain, PointList<D>(pd.sites().begin(), pd.sites().end()), fields, {},
+                         std::vector<double>(pd.weights().begin(), pd.weights().end()));
+}
+
+/// Blue noise of the sampling density (Algorithm 1); V̄_i the cell volumes of
+/// the sampling, so that m_i = ρ_i V̄_i follows it (4.4.7).
+template <int D>
+FluidParticles<D> sampled_particles(const AnyDomain<D>& domain, Index n,
+                                    const std::function<double(const Vec<D>&)>& sampling_density,
+                                    const FluidFields<D>& fields, const FluidInitOptions& options) {
+  if (n < 1) throw invalid_input("sampled_particles: the number of particles must be positive, got " + std::to_string(n));
+  if (!sampling_density) throw invalid_input("sampled_particles: no sampling density");
+  const auto rho = function_density<D>(sampling_density);
+  PowerDiagram<D> pd(domain, initial_points<D>(domain, rho, n, options.seed));
+  BlueNoiseOptions bo;
+  bo.seed = options.seed;
+  bo.max_iterations = std::max(options.alternations, 1);
+  bo.max_restarts = 0;
+  blue_noise(pd, rho, bo);
+  std::vector<double> volumes(n);
+  for (Index i = 0; i < n; ++i) volumes[i] = pd.volume(i);
+  return particles_at<D>(domain, PointList<D>(pd.sites().begin(), pd.sites().end()), fields, std::move(volumes),
+                         std::vector<double>(pd.weights().begin(), pd.weights().end()));
+}
+
+}  // namespace pdm
+
 #endif  // PDM_FLUID_DETAIL_INITIALIZATION_HPP
