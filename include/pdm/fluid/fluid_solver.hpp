@@ -140,6 +140,8 @@ class FluidSolver {
   void diffuse_heat(double dt);
   void apply_no_slip();
   SparseMatrix<double> particle_gradient(const SparseMatrix<double>& div) const;
+  Eigen::VectorXd interface_curvature() const;
+  Eigen::VectorXd surface_tension_gradient() const;
 
   FluidParticles<D> p_;
   FluidOptions<D> options_;
@@ -147,6 +149,7 @@ class FluidSolver {
   CapacityState<D> capacity_;
   SpdSolver<double> pressure_solver_;
   SparseMatrix<double> divergence_, gradient_;  // D and G of the current diagram
+  Eigen::VectorXd tension_gradient_;            // G_τ of the pressure jumps τκ (4.4.4); empty: none
   double time_ = 0;
   int steps_ = 0;
 };

@@ -215,8 +215,16 @@ void FluidSolver<D>::compute_pressure(double dt, FluidStepReport<D>& report) {
   if (free == 0) return;
   const SparseMatrix<double> a = pressure_matrix<D>(divergence_, gradient_, p_.density, dt);
   Eigen::Map<detail::FluidVector> p(p_.pressure.data(), n);
-  // Residual of the last pressure: the correction δ solves A δ = -D v - A p.
+  // Residual of the last pressure: the correction δ solves A δ = -D v - A p,
+  // with surface tension -D v - dt D diag(ρ)^-1 G_τ (4.4.4).
   detail::FluidVector rhs = -dv - a * p;
+  tension_gradient_.resize(0);
+  if (options_.surface_tension != 0) {
+    tension_gradient_ = surface_tension_gradient();
+    detail::FluidVector scaled = tension_gradient_;
+    for (Index i = 0; i < n; ++i) scaled.segment<D>(i * D) /= p_.density[i];
+    rhs -= dt * (divergence_ * scaled);
+  }
   for (Index i = 0; i < n; ++i)
     if (fixed[i]) rhs[i] = 0;
   SparseMatrix<double> system = a;
@@ -239,11 +247,12 @@ void FluidSolver<D>::compute_pressure(double dt, FluidStepReport<D>& report) {
 }
 
 // -------------------------------------------------- lines 3-4: projection
-/// v ← v - (dt/ρ) G p.
+/// v ← v - (dt/ρ) G p (with surface tension: G p - G_τ, 4.4.4).
 template <int D>
 void FluidSolver<D>::project_velocities(double dt, FluidStepReport<D>& report) {
   const Index n = size();
-  const detail::FluidVector gp = gradient_ * Eigen::Map<const detail::FluidVector>(p_.pressure.data(), n);
+  detail::FluidVector gp = gradient_ * Eigen::Map<const detail::FluidVector>(p_.pressure.data(), n);
+  if (tension_gradient_.size() == gp.size()) gp -= tension_gradient_;
   for (Index i = 0; i < n; ++i) p_.velocity[i] -= dt / p_.density[i] * gp.segment<D>(i * D);
   const detail::FluidVector dv = divergence_ * detail::stacked<D>(p_.velocity);
   double after = 0;
@@ -325,6 +334,57 @@ void FluidSolver<D>::diffuse_heat(double dt) {
   const Index n = size();
   const detail::FluidVector lt = laplacian(diagram_) * Eigen::Map<const detail::FluidVector>(p_.temperature.data(), n);
   for (Index i = 0; i < n; ++i) p_.temperature[i] -= dt * options_.diffusivity * lt[i] / p_.target_volume[i];
+}
+
+// ------------------------------------------------------- surface tension
+/// Mean curvature at the particles, κ = -[D n]_i / V̄_i with n = Gc/‖Gc‖ (4.4.4),
+/// c the density scaled to [0, 1] and smoothed by two Jacobi sweeps of Δ
+/// (so that n is defined over a band of a few cells around the interface).
+/// Zero where n is not defined.
+template <int D>
+Eigen::VectorXd FluidSolver<D>::interface_curvature() const {
+  const Index n = size();
+  const auto [lo, hi] = std::minmax_element(p_.density.begin(), p_.density.end());
+  Eigen::VectorXd c(n), k = Eigen::VectorXd::Zero(n);
+  if (!(*hi > *lo)) return k;
+  for (Index i = 0; i < n; ++i) c[i] = (p_.density[i] - *lo) / (*hi - *lo);
+  const SparseMatrix<double> delta = laplacian(diagram_);
+  for (int sweep = 0; sweep < 2; ++sweep) c -= 0.5 * (delta * c).cwiseQuotient(delta.diagonal());
+  const Eigen::VectorXd gc = gradient_ * c;
+  const double h = std::pow(diagram_.domain_volume() / double(n), 1.0 / D);
+  Eigen::VectorXd normal = Eigen::VectorXd::Zero(n * D);
+  for (Index i = 0; i < n; ++i)
+    if (const double g = gc.segment<D>(i * D).norm(); g > 1e-3 / h) normal.segment<D>(i * D) = gc.segment<D>(i * D) / g;
+  const Eigen::VectorXd dn = divergence_ * normal;
+  for (Index i = 0; i < n; ++i)
+    if (normal.segment<D>(i * D).squaredNorm() > 0) k[i] = -dn[i] / p_.target_volume[i];
+  return k;
+}
+
+/// G_τ: the gradient (2.15) of the pressure jumps τκ_ij across the facets
+/// between particles of different densities, κ_ij = (d_ji κ_i + d_ij κ_j)/l_ij
+/// (4.4.4), the denser side higher: G_τ = -diag(V̄)^-1 E with, per facet,
+/// E_i += (A/l) s τκ_ij (q_i - b_ij) and E_j -= (A/l) s τκ_ij (q_j - b_ij),
+/// s = χ_j - χ_i = ±1 (χ = 1 on the denser side): D^T of the jump field.
+/// A pressure p = τκ on the denser side then has G p = G_τ: a drop of uniform
+/// curvature stays at rest.
+template <int D>
+Eigen::VectorXd FluidSolver<D>::surface_tension_gradient() const {
+  const Eigen::VectorXd kappa = interface_curvature();
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(size() * D);
+  for (const auto& f : diagram_.facets()) {
+    const double ri = p_.density[f.i], rj = p_.density[f.j];
+    if (ri == rj || f.area == 0) continue;
+    const Vec<D> qi = diagram_.site(f.i), qj = Vec<D>(diagram_.site(f.j)) + f.shift;
+    const Vec<D> normal = (qj - qi) / f.length;
+    const double dij = (f.centroid - qi).dot(normal), dji = f.length - dij;  // (5.2)
+    const double jump = options_.surface_tension * (dji * kappa[f.i] + dij * kappa[f.j]) / f.length;
+    const double s = rj > ri ? 1 : -1, c = f.area / f.length;
+    e.segment<D>(f.i * D) += c * s * jump * (qi - f.centroid);
+    e.segment<D>(f.j * D) -= c * s * jump * (qj - f.centroid);
+  }
+  for (Index i = 0; i < size(); ++i) e.segment<D>(i * D) /= -p_.target_volume[i];
+  return e;
 }
 
 // ------------------------------------------------------------- no slip
