@@ -2,6 +2,7 @@
 // scene: energy.csv, final.txt, ParaView frames (.vtp + fluid.pvd) and, in 2D,
 // PNG frames.
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>

@@ -3,7 +3,9 @@
 // From a FluidScene to the library's objects: the domain, the initial
 // FluidParticles (muparser expressions wrapped as FluidFields, or a particles
 // file) and the FluidOptions (boundary part names to indices).
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <filesystem>
 #include <string>
 #include <vector>

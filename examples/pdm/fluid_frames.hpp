@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,7 +50,11 @@ inline std::vector<std::vector<Point2>> cell_pieces(const pdm::PowerDiagram<2>& 
     }
     ring_of(poly, cell.outer());
     bg::model::multi_polygon<BPolygon> out;
-    pdm::detail::exact_intersection(cell, omega, out);
+    // The false -Wmaybe-uninitialized of GCC 12 in Boost.Geometry (see polygon2.hpp).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+    if (!bg::is_empty(cell) && !bg::is_empty(omega)) pdm::detail::exact_intersection(cell, omega, out);
+#pragma GCC diagnostic pop
     std::vector<std::vector<Point2>> pieces;
     for (const auto& piece : out) {
       std::vector<Point2> ring;

@@ -1,6 +1,7 @@
 #include "fluid_scene.hpp"
 
 #include <muParser.h>
+#include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -15,33 +16,43 @@
 namespace pdm_tool {
 
 // -------------------------------------------------------------- expressions
+/// One compiled muparser per thread (a parser evaluates through its variables,
+/// so threads cannot share one; densities are integrated in parallel).
 struct FieldExpression::Parser {
-  mu::Parser parser;
-  double x = 0, y = 0, z = 0;
+  struct Local {
+    mu::Parser parser;
+    double x = 0, y = 0, z = 0;
+    explicit Local(const std::string& text) {
+      parser.DefineVar("x", &x);
+      parser.DefineVar("y", &y);
+      parser.DefineVar("z", &z);
+      parser.DefineConst("pi", M_PI);
+      parser.SetExpr(text);
+      parser.Eval();  // muparser compiles on the first evaluation: syntax errors show here
+    }
+  };
+  explicit Parser(const std::string& text)
+      : locals([text] { return std::make_unique<Local>(text); }) {
+    locals.local();  // compile once now, on this thread, to report errors
+  }
+  tbb::enumerable_thread_specific<std::unique_ptr<Local>> locals;
 };
 
-FieldExpression::FieldExpression(std::string name, std::string text)
-    : name_(std::move(name)), text_(std::move(text)), parser_(std::make_shared<Parser>()) {
+FieldExpression::FieldExpression(std::string name, std::string text) : name_(std::move(name)), text_(std::move(text)) {
   try {
-    auto& p = parser_->parser;
-    p.DefineVar("x", &parser_->x);
-    p.DefineVar("y", &parser_->y);
-    p.DefineVar("z", &parser_->z);
-    p.DefineConst("pi", M_PI);
-    p.DefineConst("e", M_E);
-    p.SetExpr(text_);
-    p.Eval();  // muparser compiles on the first evaluation: syntax errors show here
+    parser_ = std::make_shared<Parser>(text_);
   } catch (const mu::Parser::exception_type& e) {
     throw user_error(name_ + ": bad expression '" + text_ + "': " + e.GetMsg());
   }
 }
 
 double FieldExpression::operator()(double x, double y, double z) const {
-  parser_->x = x;
-  parser_->y = y;
-  parser_->z = z;
+  auto& local = *parser_->locals.local();
+  local.x = x;
+  local.y = y;
+  local.z = z;
   try {
-    return parser_->parser.Eval();
+    return local.parser.Eval();
   } catch (const mu::Parser::exception_type& e) {
     throw user_error(name_ + ": cannot evaluate '" + text_ + "': " + e.GetMsg());
   }

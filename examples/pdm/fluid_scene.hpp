@@ -16,7 +16,8 @@
 
 namespace pdm_tool {
 
-/// A muparser expression of x, y, z (constants pi and e), compiled once.
+/// A muparser expression of x, y, z (and the constant pi), compiled once per
+/// thread: it may be evaluated from several threads at once.
 class FieldExpression {
  public:
   /// `name` says where it came from in messages ("scene.json: field 'density'").

@@ -6,6 +6,7 @@
 // frames; results do not depend on the thread count; every shipped scene runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>

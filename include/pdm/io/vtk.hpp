@@ -12,7 +12,9 @@
 #include <charconv>
 #include <cstdint>
 #include <fstream>
+#include <ostream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "pdm/core/errors.hpp"
