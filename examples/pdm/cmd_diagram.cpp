@@ -227,7 +227,7 @@ void setup(CLI::App& app) {
       ->type_name("FILE")
       ->capture_default_str();
   sub->add_option("--size", opt->size, "width of the larger side in pixels (points for SVG/PDF)")
-      ->check_cairo(CLI::Range(64, 16384))
+      ->check(CLI::Range(64, 16384))
       ->capture_default_str();
   sub->callback([opt] {
     const auto limit = limit_threads(opt->threads);
