@@ -90,10 +90,18 @@ TEST(FluidPressure, SolvesTheDenseSystemOfEquation41) {
   EXPECT_GT(report.divergence_before, 0.1);
 }
 
-// Lines 3-4 make D v vanish on the diagram of the projection.
+// Lines 3-4 make D v vanish on the diagram of the projection, every step
+// (a user force with divergence keeps D v before the projection away from 0).
 TEST(FluidPressure, ProjectionRemovesTheDivergence) {
   for (const pdm::AnyDomain<2>& domain : {pdm::AnyDomain<2>(pdm::Box<2>()), pdm::AnyDomain<2>(pdm::PeriodicBox<2>())}) {
-    pdm::FluidSolver<2> solver(domain, random_flow_particles(domain, 400, 5));
+    pdm::FluidOptions<2> options;
+    options.force = [](const pdm::FluidSolver<2>& s, pdm::PointList<2>& accel) {
+      for (Index i = 0; i < s.size(); ++i) {
+        const P2 x = s.particles().position[i];
+        accel[i] += P2(std::sin(2 * pdm_test::pi * x[0]), std::cos(2 * pdm_test::pi * x[1]));
+      }
+    };
+    pdm::FluidSolver<2> solver(domain, random_flow_particles(domain, 400, 5), options);
     for (int s = 0; s < 3; ++s) {
       const auto r = solver.step(0.005);
       EXPECT_GT(r.divergence_before, 1e-3);

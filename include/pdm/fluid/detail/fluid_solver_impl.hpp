@@ -41,8 +41,10 @@ std::vector<HalfSpace<D>> clipping_planes(const AnyDomain<D>& domain) {
       [](const auto& d) {
         if constexpr (std::decay_t<decltype(d)>::is_periodic)
           return std::vector<HalfSpace<D>>{};
-        else
-          return std::vector<HalfSpace<D>>(d.halfspaces().begin(), d.halfspaces().end());
+        else {
+          const auto planes = d.halfspaces();  // by value for a Box
+          return std::vector<HalfSpace<D>>(planes.begin(), planes.end());
+        }
       },
       domain);
 }
