@@ -68,7 +68,9 @@ inline std::vector<std::vector<Point2>> cell_pieces(const pdm::PowerDiagram<2>& 
   return {std::move(poly)};
 }
 
-/// Scalar vorticity per cell, (C v)_i / V_i with the curl C of (2.13).
+/// Scalar vorticity per cell: ∫_{V_i} curl v / V_i = ∮_{∂V_i} n × v / V_i, the
+/// facets' part by the curl C of (2.13) and the part on ∂Ω with v_i there,
+/// N_i × v_i, N_i = ∫_{V_i ∩ ∂Ω} n (then a uniform field has none).
 inline std::vector<double> cell_vorticity(const pdm::FluidSolver<2>& solver) {
   const auto& pd = solver.diagram();
   const auto& p = solver.particles();
@@ -76,7 +78,11 @@ inline std::vector<double> cell_vorticity(const pdm::FluidSolver<2>& solver) {
   for (pdm::Index i = 0; i < solver.size(); ++i) v.segment<2>(2 * i) = p.velocity[i];
   const Eigen::VectorXd c = pdm::curl(pd) * v;
   std::vector<double> w(std::size_t(solver.size()));
-  for (pdm::Index i = 0; i < solver.size(); ++i) w[i] = pd.volume(i) > 0 ? c[i] / pd.volume(i) : 0.0;
+  for (pdm::Index i = 0; i < solver.size(); ++i) {
+    const auto& normal = pd.boundary_normal_integral(i);
+    const double boundary = normal[0] * p.velocity[i][1] - normal[1] * p.velocity[i][0];
+    w[i] = pd.volume(i) > 0 ? (c[i] + boundary) / pd.volume(i) : 0.0;
+  }
   return w;
 }
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -50,8 +51,8 @@ class FluidTool : public pdm_test::ToolTest {
  protected:
   /// A small 2D box scene; `extra` adds fields (",\"viscosity\": 1").
   std::string box_scene(const std::string& extra = "") const {
-    return write("scene.json", R"({"dim": 2, "domain": "box:0,1,0,1", "n": 40, "dt": 0.01, "steps": 3,
-      "velocity": ["sin(pi*x)*cos(pi*y)", "-cos(pi*x)*sin(pi*y)"], "temperature": "y")" +
+    return write("scene.json", R"J({"dim": 2, "domain": "box:0,1,0,1", "n": 40, "dt": 0.01, "steps": 3,
+      "velocity": ["sin(pi*x)*cos(pi*y)", "-cos(pi*x)*sin(pi*y)"], "temperature": "y")J" +
                                    extra + "}");
   }
   /// Runs `fluid SCENE ARGS` expecting exit 1 and one line containing `message`.
@@ -68,36 +69,36 @@ class FluidTool : public pdm_test::ToolTest {
   }
 };
 
-const std::string base = R"("dim": 2, "domain": "box:0,1,0,1", "dt": 0.01, "steps": 1)";
+const std::string base = R"J("dim": 2, "domain": "box:0,1,0,1", "dt": 0.01, "steps": 1)J";
 
 TEST_F(FluidTool, SceneErrorsNameTheField) {
-  expect_scene_error("{" + base + R"(, "n": 10, "viscosty": 0})", "bad.json: unknown field 'viscosty'");
-  expect_scene_error("{" + base + R"(, "n": 10, "velocity": ["sin(", "0"]})",
+  expect_scene_error("{" + base + R"J(, "n": 10, "viscosty": 0})J", "bad.json: unknown field 'viscosty'");
+  expect_scene_error("{" + base + R"J(, "n": 10, "velocity": ["sin(", "0"]})J",
                      "bad.json: field 'velocity' axis 0: bad expression 'sin('");
-  expect_scene_error("{" + base + R"(, "n": 10, "density": "2*w"})", "bad.json: field 'density': bad expression '2*w'");
-  expect_scene_error("{" + base + R"(, "n": 0})", "bad.json: field 'n' = 0: the number of particles must be at least 1");
-  expect_scene_error("{" + base + R"(, "n": -3})", "field 'n' = -3");
-  expect_scene_error(R"({"dim": 2, "domain": "box:0,1,0,1", "n": 10, "dt": 0, "steps": 1})",
+  expect_scene_error("{" + base + R"J(, "n": 10, "density": "2*w"})J", "bad.json: field 'density': bad expression '2*w'");
+  expect_scene_error("{" + base + R"J(, "n": 0})J", "bad.json: field 'n' = 0: the number of particles must be at least 1");
+  expect_scene_error("{" + base + R"J(, "n": -3})J", "field 'n' = -3");
+  expect_scene_error(R"J({"dim": 2, "domain": "box:0,1,0,1", "n": 10, "dt": 0, "steps": 1})J",
                      "bad.json: field 'dt' = 0: the time step must be positive");
-  expect_scene_error(R"({"dim": 2, "domain": "box:0,1,0,1", "n": 10, "dt": -0.5, "steps": 1})", "field 'dt' = -0.5");
-  expect_scene_error(R"({"dim": 2, "domain": "box:0,1,0,1", "n": 10, "dt": 0.1, "steps": 1, "time": 1})",
+  expect_scene_error(R"J({"dim": 2, "domain": "box:0,1,0,1", "n": 10, "dt": -0.5, "steps": 1})J", "field 'dt' = -0.5");
+  expect_scene_error(R"J({"dim": 2, "domain": "box:0,1,0,1", "n": 10, "dt": 0.1, "steps": 1, "time": 1})J",
                      "fields 'steps' and 'time' exclude each other");
-  expect_scene_error(R"({"dim": 2, "domain": "box:0,1,0,1", "n": 10, "steps": 1})", "missing field 'dt'");
-  expect_scene_error(R"({"domain": "box:0,1,0,1", "n": 10, "dt": 1, "steps": 1})", "missing field 'dim'");
-  expect_scene_error(R"({"dim": 4, "domain": "box:0,1,0,1", "n": 10, "dt": 1, "steps": 1})",
+  expect_scene_error(R"J({"dim": 2, "domain": "box:0,1,0,1", "n": 10, "steps": 1})J", "missing field 'dt'");
+  expect_scene_error(R"J({"domain": "box:0,1,0,1", "n": 10, "dt": 1, "steps": 1})J", "missing field 'dim'");
+  expect_scene_error(R"J({"dim": 4, "domain": "box:0,1,0,1", "n": 10, "dt": 1, "steps": 1})J",
                      "field 'dim' = 4: fluids run in 2 or 3 dimensions");
-  expect_scene_error("{" + base + R"(, "n": 10, "gravity": [0, -1, 0]})", "field 'gravity' must be an array of 2 numbers");
-  expect_scene_error("{" + base + R"(, "n": 10, "viscosity": -1})", "field 'viscosity' = -1");
-  expect_scene_error("{" + base + R"(, "n": 10, "init": "random"})", "field 'init' = 'random'");
-  expect_scene_error("{" + base + R"(, "n": 10, "color": "heat"})", "field 'color' = 'heat'");
-  expect_scene_error("{" + base + R"(, "n": 10, "no_slip": ["left"]})",
+  expect_scene_error("{" + base + R"J(, "n": 10, "gravity": [0, -1, 0]})J", "field 'gravity' must be an array of 2 numbers");
+  expect_scene_error("{" + base + R"J(, "n": 10, "viscosity": -1})J", "field 'viscosity' = -1");
+  expect_scene_error("{" + base + R"J(, "n": 10, "init": "random"})J", "field 'init' = 'random'");
+  expect_scene_error("{" + base + R"J(, "n": 10, "color": "heat"})J", "field 'color' = 'heat'");
+  expect_scene_error("{" + base + R"J(, "n": 10, "no_slip": ["left"]})J",
                      "field 'no_slip': 'left' is not a boundary part of box:0,1,0,1");
-  expect_scene_error(R"({"dim": 2, "domain": "torus:1", "n": 10, "dt": 1, "steps": 1, "no_slip": ["walls"]})",
+  expect_scene_error(R"J({"dim": 2, "domain": "torus:1", "n": 10, "dt": 1, "steps": 1, "no_slip": ["walls"]})J",
                      "a torus has no walls");
-  expect_scene_error(R"({"dim": 2, "domain": "ball:1", "n": 10, "dt": 1, "steps": 1})", "unknown domain kind 'ball'");
-  expect_scene_error(R"({"dim": 2, "domain": "box:0,1", "n": 10, "dt": 1, "steps": 1})",
+  expect_scene_error(R"J({"dim": 2, "domain": "ball:1", "n": 10, "dt": 1, "steps": 1})J", "unknown domain kind 'ball'");
+  expect_scene_error(R"J({"dim": 2, "domain": "box:0,1", "n": 10, "dt": 1, "steps": 1})J",
                      "field 'domain': --domain box:0,1: a box in dimension 2 needs 4 numbers");
-  expect_scene_error(R"({"dim": 2, "n": 10, "dt": 1, )", "bad.json: not valid JSON");
+  expect_scene_error(R"J({"dim": 2, "n": 10, "dt": 1, )J", "bad.json: not valid JSON");
   expect_error("missing.json --out out", "cannot read scene missing.json");
 }
 
@@ -115,29 +116,29 @@ TEST_F(FluidTool, OptionErrorsNameTheOption) {
 }
 
 TEST_F(FluidTool, FieldValuesAreCheckedAtTheParticles) {
-  expect_scene_error("{" + base + R"(, "n": 20, "density": "sqrt(x - 0.5)"})",
+  expect_scene_error("{" + base + R"J(, "n": 20, "density": "sqrt(x - 0.5)"})J",
                      "field 'density' = 'sqrt(x - 0.5)' is nan at (");
-  expect_scene_error("{" + base + R"(, "n": 20, "temperature": "1/(x - x)"})", "field 'temperature' = '1/(x - x)' is inf");
-  expect_scene_error("{" + base + R"(, "n": 20, "density": "x - 0.5"})", "a density must be positive");
-  expect_scene_error("{" + base + R"(, "n": 20, "phase": "x"})", "a phase is a whole number");
+  expect_scene_error("{" + base + R"J(, "n": 20, "temperature": "1/(x - x)"})J", "field 'temperature' = '1/(x - x)' is inf");
+  expect_scene_error("{" + base + R"J(, "n": 20, "density": "x - 0.5"})J", "a density must be positive");
+  expect_scene_error("{" + base + R"J(, "n": 20, "phase": "x"})J", "a phase is a whole number");
 }
 
 TEST_F(FluidTool, ParticleFileErrorsNameTheLine) {
   write("p.txt", "# x y vx vy\n0.2 0.2 0 0\n1.5 0.5 0 0\n");
-  expect_scene_error("{" + base + R"(, "particles": "p.txt"})", "p.txt line 3: particle (1.5, 0.5) is outside the domain");
+  expect_scene_error("{" + base + R"J(, "particles": "p.txt"})J", "p.txt line 3: particle (1.5, 0.5) is outside the domain");
   write("p.txt", "0.2 0.2 0 0\n0.5 nan 0 0\n");
-  expect_scene_error("{" + base + R"(, "particles": "p.txt"})", "p.txt line 2: column 2 'nan' is not finite");
+  expect_scene_error("{" + base + R"J(, "particles": "p.txt"})J", "p.txt line 2: column 2 'nan' is not finite");
   write("p.txt", "0.2 0.2 0 0\n0.5 0.5 0\n");
-  expect_scene_error("{" + base + R"(, "particles": "p.txt"})", "p.txt line 2: 3 columns");
+  expect_scene_error("{" + base + R"J(, "particles": "p.txt"})J", "p.txt line 2: 3 columns");
   write("p.txt", "0.2 0.2 0 0 -1\n");
-  expect_scene_error("{" + base + R"(, "particles": "p.txt"})", "p.txt line 1: density -1 is not positive");
+  expect_scene_error("{" + base + R"J(, "particles": "p.txt"})J", "p.txt line 1: density -1 is not positive");
   write("p.txt", "0.2 0.2 0 0\n");
-  expect_scene_error("{" + base + R"(, "n": 5, "particles": "p.txt"})", "the particles file");
-  expect_scene_error("{" + base + R"(, "particles": "none.txt"})", "cannot read particles");
+  expect_scene_error("{" + base + R"J(, "n": 5, "particles": "p.txt"})J", "the particles file");
+  expect_scene_error("{" + base + R"J(, "particles": "none.txt"})J", "cannot read particles");
 }
 
 TEST_F(FluidTool, PngNeedsTwoDimensions) {
-  write("s3.json", R"({"dim": 3, "domain": "box:0,1,0,1,0,1", "n": 20, "dt": 0.01, "steps": 1})");
+  write("s3.json", R"J({"dim": 3, "domain": "box:0,1,0,1,0,1", "n": 20, "dt": 0.01, "steps": 1})J");
   expect_error("s3.json --png --out out", "--png draws 2D frames only");
 }
 
@@ -182,7 +183,9 @@ TEST_F(FluidTool, ShortRunWritesOutputsThatParse) {
     EXPECT_NEAR(rows[s][1], 0.01 * double(s), 1e-15);
     EXPECT_GT(rows[s][2], 0);  // the vortex has energy
     EXPECT_LE(rows[s][3], 1e-3 * (1 + 1e-9)) << "max volume error above the capacity tolerance";
-    if (s > 0) EXPECT_LT(rows[s][4], 1e-6) << "divergence after the projection";
+    if (s > 0) {
+      EXPECT_LE(rows[s][4], 1e-10) << "divergence after the projection relative to before";
+    }
   }
   EXPECT_TRUE(std::isnan(rows[0][4]));  // no projection at step 0
   // final.txt: x y vx vy p rho volume per particle.
@@ -227,8 +230,8 @@ TEST_F(FluidTool, ShortRunWritesOutputsThatParse) {
 }
 
 TEST_F(FluidTool, OverridesAndQuiet) {
-  write("s.json", R"({"dim": 2, "domain": "torus:1", "n": 500, "dt": 0.5, "time": 10,
-    "velocity": ["-cos(2*pi*x)*sin(2*pi*y)", "sin(2*pi*x)*cos(2*pi*y)"]})");
+  write("s.json", R"J({"dim": 2, "domain": "torus:1", "n": 500, "dt": 0.5, "time": 10,
+    "velocity": ["-cos(2*pi*x)*sin(2*pi*y)", "sin(2*pi*x)*cos(2*pi*y)"]})J");
   const auto r = run("fluid s.json --n 30 --dt 0.01 --steps 2 --every 5 --quiet --out out");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
@@ -242,8 +245,8 @@ TEST_F(FluidTool, OverridesAndQuiet) {
 }
 
 TEST_F(FluidTool, ThreeDimensionalRun) {
-  write("s3.json", R"({"dim": 3, "domain": "box:0,1,0,1,0,1", "n": 30, "dt": 0.01, "steps": 2,
-    "velocity": ["0", "0", "sin(pi*x)"], "gravity": [0, 0, -1]})");
+  write("s3.json", R"J({"dim": 3, "domain": "box:0,1,0,1,0,1", "n": 30, "dt": 0.01, "steps": 2,
+    "velocity": ["0", "0", "sin(pi*x)"], "gravity": [0, 0, -1]})J");
   const auto r = run("fluid s3.json --every 1 --quiet --out out");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string energy = slurp(dir / "out" / "energy.csv");
@@ -260,6 +263,7 @@ TEST_F(FluidTool, ThreeDimensionalRun) {
 TEST_F(FluidTool, ParticlesFileKeepsItsOrderAndValues) {
   // A 4x4 grid listed in a scrambled order, with velocities and densities.
   std::ostringstream text;
+  text << std::setprecision(17);
   std::vector<std::vector<double>> rows;
   for (int k = 0; k < 16; ++k) {
     const int m = (k * 7) % 16;
@@ -268,7 +272,7 @@ TEST_F(FluidTool, ParticlesFileKeepsItsOrderAndValues) {
          << rows.back()[4] << "\n";
   }
   write("p.txt", text.str());
-  write("s.json", R"({"dim": 2, "domain": "box:0,1,0,1", "dt": 0.01, "steps": 0, "particles": "p.txt"})");
+  write("s.json", R"J({"dim": 2, "domain": "box:0,1,0,1", "dt": 0.01, "steps": 0, "particles": "p.txt"})J");
   const auto r = run("fluid s.json --quiet --out out");
   ASSERT_EQ(r.status, 0) << r.err;
   const Rows final_rows = read_rows(slurp(dir / "out" / "final.txt"));
