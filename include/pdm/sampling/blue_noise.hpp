@@ -113,6 +113,10 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   // nothing earlier, but sets the inexact Newton steps' linear tolerance
   co.capacity.tolerance = o.capacity_tolerance / std::sqrt(double(n));
   co.capacity.throw_on_failure = true;
+  // The targets are equal shares of |Ω|^ρ, whatever it measures on the
+  // current diagram: a quadrature density's total (FunctionDensity) changes a
+  // little from diagram to diagram, and the solver rescales the targets to it.
+  co.capacity.target_tolerance = std::numeric_limits<double>::infinity();
   CapacityOptions strict = co.capacity;  // before the regularity tests
   strict.residual_tolerance = 0;
   const std::vector<double> targets(n, m);
@@ -186,6 +190,7 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   // Final capacity enforcement to high accuracy.
   CapacityOptions fin;
   fin.tolerance = o.final_tolerance;
+  fin.target_tolerance = co.capacity.target_tolerance;
   const auto fr = solve_capacities(pd, std::span<const double>(targets), density, fin, capacity);
   count(fr);
   result.max_relative_error = fr.max_relative_error;
