@@ -1,0 +1,174 @@
+// Stress optimization (7.21), hole-induced stress optimization (7.22), shape
+// optimization (7.4.3) and Algorithm 3 on the procedural shapes.
+#include <gtest/gtest.h>
+
+#include "pdm/masonry/form_finding.hpp"
+#include "pdm/masonry/shapes.hpp"
+
+using namespace pdm;
+using namespace pdm::masonry;
+
+namespace {
+
+StressModel model_of(const Shape& s) { return StressModel(Plan(s.positions, s.faces), s.roles); }
+
+LoadModel self_weight(const StressModel& m) {
+  LoadModel l;
+  l.corner_areas = circumcentric_corner_areas(m.plan());
+  return l;
+}
+
+double max_load(const StressModel& m, const VectorXd& loads) {
+  double s = 0;
+  for (Index i = 0; i < m.num_vertices(); ++i)
+    if (m.has_balance(i)) s = std::max(s, std::abs(loads[i]));
+  return s;
+}
+
+/// ⋆^σ >= margin on every edge and τ >= 0 (with a round-off allowance).
+void expect_compression(const StressModel& m, const StressState& s, double margin, const std::string& what) {
+  const VectorXd star = m.star(s);
+  EXPECT_GE(star.minCoeff(), margin - 1e-9) << what;
+  if (s.tau.size()) {
+    EXPECT_GE(s.tau.minCoeff(), -1e-12) << what;
+  }
+}
+
+}  // namespace
+
+// The paraboloid under a uniform plan load: the isotropic dual ⋆ = s ⋆cot,
+// s = ρ g R² / 4h, balances it exactly (test_stress_model.cpp checks the
+// derived weights (1 - s)|u|²). It is one of a family: with an anchored
+// boundary there are |V| - 3 gauge-free weights for only the interior
+// balance equations, so the QP may return another exact compressive dual.
+TEST(StressOptimization, ParaboloidIsExactlySelfSupporting) {
+  const double R = 1, h = 0.4, rho = 1;
+  const Shape shape = paraboloid_dome(8, R, h);
+  StressModel m = model_of(shape);
+  const VectorXd loads = plan_density_loads(m.plan(), std::vector<double>(m.num_vertices(), rho));
+  const StressResult r = optimize_stress(m, loads, m.zero_state(), StressUnknowns::weights);
+  EXPECT_LE(r.residual.cwiseAbs().maxCoeff(), 1e-10 * max_load(m, loads)) << r.status;
+  const Index n = m.num_vertices();
+  expect_compression(m, r.state, 0, "paraboloid");
+  // Algorithm 3 stops at once, without touching the shape
+  LoadModel uniform;
+  uniform.self_weight = false;
+  uniform.fixed = loads;
+  const FormFindingResult f = find_form(m, uniform);
+  EXPECT_TRUE(f.converged);
+  EXPECT_EQ(f.iterations, 1);
+  for (Index i = 0; i < n; ++i) EXPECT_EQ(f.heights[i], shape.positions[i][2]);
+}
+
+// A hemisphere needs hoop tension near its base: its best compressive dual
+// leaves a residual; form finding makes it self-supporting in pure compression.
+TEST(FormFinding, HemisphereBecomesPureCompression) {
+  const Shape shape = hemisphere(6);
+  StressModel m = model_of(shape);
+  const LoadModel loads = self_weight(m);
+  const VectorXd m0 = loads.evaluate(m.plan(), m.heights());
+  const StressResult best = optimize_stress(m, m0, m.zero_state(), StressUnknowns::weights);
+  EXPECT_GT(best.residual.cwiseAbs().maxCoeff(), 1e-3 * max_load(m, m0)) << "the hemisphere is not self-supporting";
+  const FormFindingResult f = find_form(m, loads);
+  EXPECT_TRUE(f.converged) << f.message << " residual " << f.final_linf;
+  EXPECT_LE(f.final_linf, 1e-6);
+  expect_compression(m, f.state, 0, "hemisphere");
+  double moved = 0;
+  for (Index i = 0; i < m.num_vertices(); ++i) moved = std::max(moved, std::abs(f.heights[i] - shape.positions[i][2]));
+  EXPECT_GT(moved, 1e-3);
+  EXPECT_LT(moved, 0.5);
+}
+
+TEST(FormFinding, CompressionMarginIsMet) {
+  const Shape shape = hemisphere(5);
+  StressModel m = model_of(shape);
+  FormFindingOptions opt;
+  opt.stress.margin = 0.05;
+  const FormFindingResult f = find_form(m, self_weight(m), opt);
+  EXPECT_TRUE(f.converged) << f.message;
+  expect_compression(m, f.state, 0.05, "margin");
+}
+
+// A spiral dome (no mirror symmetry: a mirror-symmetric plan has c = 0 at the
+// optimum) whose oculus ring is anchored: the harmonic part (7.12) carries a
+// net torque between the two supports that no single-valued weight can, so
+// the best compressive dual has c != 0 and a smaller residual than with c = 0.
+TEST(StressOptimization, OculusUsesTheHarmonicPart) {
+  Shape shape = dome_with_oculus(6, 0.3, 1, 1.0);
+  for (auto& r : shape.roles)
+    if (r == Role::free) r = Role::anchored;
+  StressModel m = model_of(shape);
+  ASSERT_EQ(m.num_holes(), 1);
+  const VectorXd loads = self_weight(m).evaluate(m.plan(), m.heights());
+  const StressResult without = optimize_stress(m, loads, m.zero_state(), StressUnknowns::weights);
+  const StressResult with = optimize_stress(m, loads, m.zero_state(), StressUnknowns::weights_and_holes);
+  EXPECT_GT(std::abs(with.state.c[0]), 1e-5);
+  EXPECT_EQ(without.state.c[0], 0.0);
+  EXPECT_LT(with.residual.norm(), without.residual.norm() * (1 - 1e-6));
+  expect_compression(m, with.state, 0, "oculus");
+}
+
+TEST(FormFinding, ShapesWithFreeBoundariesAndHoles) {
+  for (const Shape& shape : {dome_with_oculus(5), dome_with_doors(6), free_form_with_holes(5)}) {
+    StressModel m = model_of(shape);
+    const FormFindingResult f = find_form(m, self_weight(m));
+    EXPECT_TRUE(f.converged) << shape.name << ": " << f.message << " residual " << f.final_linf;
+    expect_compression(m, f.state, 0, shape.name);
+  }
+}
+
+TEST(FormFinding, ZeroNormalStressIsKept) {
+  const Shape shape = free_form_with_holes(4);
+  StressModel m = model_of(shape);
+  FormFindingOptions opt;
+  opt.stress.tau = NormalStress::zero;
+  const FormFindingResult f = find_form(m, self_weight(m), opt);
+  EXPECT_TRUE(f.converged) << f.message;
+  EXPECT_EQ(f.state.tau.cwiseAbs().maxCoeff(), 0.0);
+  expect_compression(m, f.state, 0, "tau = 0");
+}
+
+TEST(Masonry, BadInputIsRejected) {
+  Shape s = paraboloid_dome(3);
+  {  // a folded plan
+    Shape f = s;
+    Index centre = 0;
+    for (Index i = 0; i < Index(f.positions.size()); ++i)
+      if (f.positions[i].head<2>().norm() < f.positions[centre].head<2>().norm()) centre = i;
+    f.positions[centre][0] += 0.6;  // the centre moves past its first ring
+    EXPECT_THROW(Plan(f.positions, f.faces), invalid_input);
+  }
+  {  // NaN height
+    Shape f = s;
+    f.positions[2][2] = std::nan("");
+    EXPECT_THROW(Plan(f.positions, f.faces), invalid_input);
+  }
+  {  // a face naming a vertex that does not exist
+    Shape f = s;
+    f.faces[0][1] = 10000;
+    EXPECT_THROW(Plan(f.positions, f.faces), invalid_input);
+  }
+  {  // non-manifold: a face repeated with the opposite orientation
+    Shape f = s;
+    f.faces.push_back({f.faces[0][0], f.faces[0][2], f.faces[0][1]});
+    EXPECT_THROW(Plan(f.positions, f.faces), invalid_input);
+  }
+  const Plan plan(s.positions, s.faces);
+  {  // an interior vertex tagged anchored
+    auto roles = s.roles;
+    roles[0] = Role::anchored;
+    EXPECT_THROW(StressModel(plan, roles), invalid_input);
+  }
+  {  // a boundary vertex left untagged
+    auto roles = s.roles;
+    for (auto& r : roles)
+      if (r == Role::anchored) {
+        r = Role::interior;
+        break;
+      }
+    EXPECT_THROW(StressModel(plan, roles), invalid_input);
+  }
+  EXPECT_THROW(StressModel(plan, std::vector<Role>(3, Role::interior)), invalid_input);
+  EXPECT_THROW(plan_density_loads(plan, std::vector<double>(2, 1.0)), invalid_input);
+  EXPECT_THROW(plan_density_loads(plan, std::vector<double>(plan.size(), -1.0)), invalid_input);
+}
