@@ -20,3 +20,7 @@ foreach(src ${example_sources})
   add_executable(example_${name} ${src})
   target_link_libraries(example_${name} PRIVATE pdm::pdm pdm_warnings)
 endforeach()
+
+# Procedural masonry shapes (examples/masonry/).
+add_executable(example_masonry_shapes masonry/masonry_shapes.cpp)
+target_link_libraries(example_masonry_shapes PRIVATE pdm::pdm pdm_warnings)
