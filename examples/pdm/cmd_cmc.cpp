@@ -49,7 +49,7 @@ void setup(CLI::App& app) {
       "Output: the plan lifted to the self-supporting heights, boundary at z = 0.");
   sub->add_option("PLAN_MESH", a->mesh, "plan mesh")->required();
   sub->add_option("--load", a->load, "uniform, or a file of vertex load densities")->required();
-  sub->add_option("--curvature", a->curvature, "relative mean curvature H > 0")->required()->check(CLI::PositiveNumber);
+  sub->add_option("--curvature", a->curvature, "relative mean curvature H > 0")->required();
   sub->add_option("-o,--output", a->output, "output mesh (.off, .obj, .ply)")->required();
   sub->callback([a] { run(*a); });
 }
