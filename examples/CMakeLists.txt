@@ -21,3 +21,7 @@ foreach(example ${PDM_EXAMPLES})
   target_link_libraries(${example} PRIVATE pdm_warnings)
 endforeach()
 set(PDM_EXAMPLES ${PDM_EXAMPLES} PARENT_SCOPE)
+
+# Procedural masonry shapes (examples/masonry/).
+add_executable(example_masonry_shapes masonry/masonry_shapes.cpp)
+target_link_libraries(example_masonry_shapes PRIVATE pdm::pdm pdm_warnings)
