@@ -42,14 +42,14 @@ class FluidSolver;
 
 template <int D>
 struct FluidOptions {
-  Vec<D> gravity = Vec<D>::Zero();   ///< acceleration g
+  Vec<D> gravity = Vec<D>::Zero();   ///< acceleration g (within walls applied as -G Φ, Φ = -g·q: well balanced)
   double viscosity = 0;              ///< ν (4.4.5)
   double diffusivity = 0;            ///< α of the heat equation (4.4.6)
   double buoyancy = 0;               ///< β: acceleration β T_i along -g/|g| (along +x_{D-1} if g = 0)
   double surface_tension = 0;        ///< τ (4.4.4), at facets between phases
   double stiffness = 0;              ///< κ of the state equation p = κ(ρ - ρ̄) (4.2)
   double capacity_tolerance = 1e-3;  ///< max relative volume error of each capacity solve (thesis 4.5: 0.1%)
-  double pressure_tolerance = 1e-13; ///< relative residual of the pressure solve (4.1)
+  double pressure_tolerance = 1e-11; ///< relative residual of the pressure solve (4.1)
   double recenter_threshold = 1e-3;  ///< skip lines 9-12 when every |q_i - b_i| <= this · bbox diagonal
   /// Boundary parts with no slip. Part k < H is the k-th hyperplane of the
   /// domain's halfspaces() (Box: -x0, +x0, -x1, +x1, ...; ConvexPolytope: its

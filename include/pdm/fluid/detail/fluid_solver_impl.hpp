@@ -144,6 +144,8 @@ FluidStepReport<D> FluidSolver<D>::step(double dt) {
   if (!(dt > 0) || !std::isfinite(dt)) throw invalid_input("FluidSolver::step: dt must be positive, got " + std::to_string(dt));
   FluidStepReport<D> r;
   detail::FluidClock clock, total;
+  divergence_ = divergence(diagram_);             // D (2.8) and G (2.15) of this diagram
+  gradient_ = particle_gradient(divergence_);
   apply_external_forces(dt);                      // line 1
   r.seconds.forces = clock.lap();
   compute_pressure(dt, r);                        // line 2
@@ -172,10 +174,24 @@ FluidStepReport<D> FluidSolver<D>::step(double dt) {
 
 // ------------------------------------------------------- line 1: forces
 /// a_i = g + β T_i up + ν [L v]_i + user (4.4.5, 4.4.6); v ← v + dt a.
+/// Within walls, gravity is the discrete gradient -G Φ of its potential
+/// Φ_i = -g·q_i (well balanced: a fluid of uniform density at rest is then
+/// exactly in equilibrium with p = ρΦ, G being exact on linear functions
+/// away from ∂Ω, 2.16a, and the same G acting on both). On a torus Φ is not
+/// periodic: g itself.
 template <int D>
 void FluidSolver<D>::apply_external_forces(double dt) {
   const Index n = size();
-  PointList<D> accel(n, options_.gravity);
+  PointList<D> accel(n, Vec<D>::Zero());
+  const bool periodic = std::visit([](const auto& d) { return std::decay_t<decltype(d)>::is_periodic; }, diagram_.domain());
+  if (periodic || options_.gravity.norm() == 0) {
+    for (auto& a : accel) a = options_.gravity;
+  } else {
+    detail::FluidVector potential(n);
+    for (Index i = 0; i < n; ++i) potential[i] = -options_.gravity.dot(p_.position[i]);
+    const detail::FluidVector g = gradient_ * potential;
+    for (Index i = 0; i < n; ++i) accel[i] = -g.segment<D>(i * D);
+  }
   if (options_.buoyancy != 0) {
     Vec<D> up = Vec<D>::Unit(D - 1);
     if (options_.gravity.norm() > 0) up = -options_.gravity.normalized();
@@ -201,8 +217,6 @@ void FluidSolver<D>::apply_external_forces(double dt) {
 template <int D>
 void FluidSolver<D>::compute_pressure(double dt, FluidStepReport<D>& report) {
   const Index n = size();
-  divergence_ = divergence(diagram_);
-  gradient_ = particle_gradient(divergence_);
   std::vector<char> fixed(n, 0);
   for (Index i = 0; i < n; ++i) {
     fixed[i] = p_.compressible[i] || (!p_.dirichlet.empty() && p_.dirichlet[i]);
@@ -241,7 +255,7 @@ void FluidSolver<D>::compute_pressure(double dt, FluidStepReport<D>& report) {
   system.makeCompressed();
   detail::FluidVector delta;
   const int cg = pressure_solver_.cg_iterations();
-  if (rhs.norm() > 0 && !pressure_solver_.solve_near(system, rhs, delta, options_.pressure_tolerance))
+  if (rhs.norm() > 0 && !pressure_solver_.solve_near(system, rhs, delta, options_.pressure_tolerance, 10))
     throw numerical_error("FluidSolver: the pressure system (4.1) is not positive definite");
   report.pressure_cg_iterations = pressure_solver_.cg_iterations() - cg;
   if (rhs.norm() > 0) p += delta;
