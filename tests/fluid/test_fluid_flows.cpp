@@ -104,3 +104,35 @@ TEST(Fluid3D, VortexInACubeKeepsVolumesAndDivergence) {
     EXPECT_LE(r.max_volume_error, 1e-3);
   }
 }
+
+// No slip on the bottom wall (part 2 of a Box: -x1): the particles whose
+// cells have an edge on y = 0 (found from their cell polygons) lose their
+// tangential velocity, the others on the free-slip top wall keep theirs.
+TEST(NoSlip, BottomWallParticlesLoseTheirTangentialVelocity) {
+  pdm::FluidFields<2> f;
+  f.velocity = [](const P2& x) { return P2(std::sin(pdm_test::pi * x[1]) + 0.5, 0.0); };
+  const pdm::AnyDomain<2> domain = pdm::Box<2>();
+  pdm::FluidOptions<2> options;
+  options.no_slip = {2};
+  pdm::FluidSolver<2> solver(domain, pdm::centroidal_particles<2>(domain, 400, f), options);
+  auto on_wall = [&](Index i, double y) {
+    const auto [poly, labels] = solver.diagram().cell_polygon(i);
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+      const P2 a = poly[k], b = poly[(k + 1) % poly.size()];
+      if (std::abs(a[1] - y) < 1e-12 && std::abs(b[1] - y) < 1e-12 && (a - b).norm() > 1e-12) return true;
+    }
+    return false;
+  };
+  std::vector<char> bottom(solver.size()), top(solver.size());
+  for (Index i = 0; i < solver.size(); ++i) bottom[i] = on_wall(i, 0), top[i] = on_wall(i, 1);
+  ASSERT_GT(std::count(bottom.begin(), bottom.end(), 1), 10);
+  solver.step(0.001);
+  double top_speed = 0;
+  for (Index i = 0; i < solver.size(); ++i) {
+    if (bottom[i]) {
+      EXPECT_EQ(solver.particles().velocity[i][0], 0.0) << "particle " << i;
+    }
+    if (top[i] && !bottom[i]) top_speed = std::max(top_speed, std::abs(solver.particles().velocity[i][0]));
+  }
+  EXPECT_GT(top_speed, 0.1) << "free slip on the top wall";
+}
