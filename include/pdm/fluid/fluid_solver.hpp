@@ -84,6 +84,7 @@ struct FluidStepReport {
   double max_volume_error = 0;  ///< max_i |V_i - V̄_i| / V̄_i after the step
   double divergence_before = 0; ///< ‖D v‖₂ over the incompressible particles before the projection
   double divergence_after = 0;  ///< the same after it
+  double kinetic_energy_before_projection = 0;  ///< ½ Σ m_i |v_i|² after line 1, before lines 3-4
   double relative_divergence() const { return divergence_before > 0 ? divergence_after / divergence_before : 0; }
   int capacity_iterations = 0;  ///< Newton steps of lines 8 and 12
   int pressure_cg_iterations = 0;  ///< CG iterations of the pressure solve

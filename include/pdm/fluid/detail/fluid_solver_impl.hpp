@@ -269,6 +269,7 @@ void FluidSolver<D>::project_velocities(double dt, FluidStepReport<D>& report) {
   const Index n = size();
   detail::FluidVector gp = gradient_ * Eigen::Map<const detail::FluidVector>(p_.pressure.data(), n);
   if (tension_gradient_.size() == gp.size()) gp -= tension_gradient_;
+  report.kinetic_energy_before_projection = kinetic_energy();
   for (Index i = 0; i < n; ++i) p_.velocity[i] -= dt / p_.density[i] * gp.segment<D>(i * D);
   const detail::FluidVector dv = divergence_ * detail::stacked<D>(p_.velocity);
   double after = 0;
