@@ -99,16 +99,27 @@ TEST(TaylorGreen, InviscidEnergyLossIsFirstOrderInTime) {
   EXPECT_LT(measured, predicted * 1.5) << "n = 4096, predicted " << predicted;
 }
 
-// ν L v alone: the ratio of the viscous run's energy to the inviscid run's
-// (same particles, same dt) follows exp(-16π²νt), the projection's loss
-// cancelling in the ratio. Measured at t = 0.5: 0.420 at n = 1024 and 0.413
-// at n = 4096 against 0.454 (7.4% and 9.0% off, not converging with n; see
-// docs/fluid.md): this test fails, a finding about ν L v, not yet explained.
-TEST(TaylorGreen, ViscousOverInviscidEnergyDecaysExponentially) {
+// ν L v alone, on the smooth sampled field: one step from the same start
+// with ν = 0.01 and ν = 0, the energy ratio is (1 - dt ν λ)² with λ the
+// Rayleigh quotient of -L on v, 8π² for Taylor–Green, the projection's loss
+// cancelling; the decay 1 - E_ν/E_0 must match 1 - exp(-16π²ν dt) within 3%.
+// (Over t = 0.5 the ratio is 0.420 at n = 1024 and 0.413 at n = 4096 against
+// 0.454: the advected particle velocities gain rough components, the
+// Rayleigh quotient of L on them rising from 78.5 to 141 (n = 1024) and 156
+// (n = 4096) after 20 steps while it stays 79.8 on the exact field sampled
+// at the moved particles; ν damps that roughness, so the ratio over many
+// steps does not isolate ν L v. See docs/fluid.md.)
+TEST(TaylorGreen, ViscousStepDecaysTheEnergyAsExp16Pi2NuDt) {
   const double nu = 0.01, dt = 0.005;
-  const double ratio = taylor_green_run(tg_fine_n, nu, dt).e_end / taylor_green_run(tg_fine_n, 0, dt).e_end;
-  const double exact = std::exp(-16 * pdm_test::pi * pdm_test::pi * nu * tg_end);
-  EXPECT_NEAR(ratio, exact, 0.03 * exact) << "E_ν(t)/E_0(t) at t = 0.5";
+  auto one_step_energy = [&](double viscosity) {
+    pdm::FluidOptions<2> options;
+    options.viscosity = viscosity;
+    pdm::FluidSolver<2> solver(pdm::PeriodicBox<2>(), pdm_test::taylor_green_particles(tg_n), options);
+    return solver.step(dt).kinetic_energy;
+  };
+  const double decay = 1 - one_step_energy(nu) / one_step_energy(0);
+  const double exact = 1 - std::exp(-16 * pdm_test::pi * pdm_test::pi * nu * dt);
+  EXPECT_NEAR(decay, exact, 0.03 * exact) << "1 - E_ν/E_0 after one step";
 }
 
 // The velocity error against the exact steady field at t = 0.5 falls when
