@@ -26,6 +26,7 @@ endfunction()
 foreach(folder core power operators solvers density sampling surface io)
   pdm_add_test_folder(${folder})
 endforeach()
+pdm_add_test_folder(metric pdm::metric)
 # tests/io runs the pdm tool (PDM_TOOL): build it with the tests.
 if(TARGET test_io AND TARGET pdm_tool)
   add_dependencies(test_io pdm_tool)

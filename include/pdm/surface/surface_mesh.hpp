@@ -120,6 +120,26 @@ class SurfaceMesh {
     return triangle_area(lengths_[he_edge_[3 * f]], lengths_[he_edge_[3 * f + 1]], lengths_[he_edge_[3 * f + 2]]);
   }
 
+  /// Replaces the metric by one length per edge (Def. 6.3.1; the discrete
+  /// metrics of Ch. 6.4 are found as lengths): each must be finite and
+  /// positive and every face must satisfy the triangle inequalities (6.1)
+  /// strictly. The positions no longer determine the lengths afterwards.
+  void set_lengths(std::span<const Scalar> l) {
+    if (Index(l.size()) != num_edges())
+      throw invalid_input("SurfaceMesh::set_lengths: " + std::to_string(l.size()) + " lengths for " +
+                          std::to_string(num_edges()) + " edges");
+    for (Index e = 0; e < num_edges(); ++e)
+      if (!std::isfinite(l[e]) || !(l[e] > 0))
+        throw invalid_input("SurfaceMesh::set_lengths: length of " + edge_name(edges_[e][0], edges_[e][1]) +
+                            " is not finite and positive");
+    for (Index f = 0; f < num_faces(); ++f)
+      if (!(triangle_area(l[he_edge_[3 * f]], l[he_edge_[3 * f + 1]], l[he_edge_[3 * f + 2]]) > 0))
+        throw invalid_input("SurfaceMesh::set_lengths: " + face_name(f, faces_[f]) +
+                            " violates the triangle inequality (6.1)");
+    lengths_.assign(l.begin(), l.end());
+    embedded_ = false;
+  }
+
   /// All z coordinates equal (a planar mesh given in 2D).
   bool is_planar() const { return planar_; }
   /// Lengths are the Euclidean distances of the positions (false after an
