@@ -82,15 +82,6 @@ class CirclePatternEnergy {
   FaceBlockPattern hessian_;
 };
 
-/// Faces whose lengths violate (6.1) (the minimizer of the extended P there
-/// is no metric).
-inline std::vector<Index> faces_violating_triangle_inequality(const SurfaceMesh<>& mesh, std::span<const double> l) {
-  std::vector<Index> bad;
-  for (Index f = 0; f < mesh.num_faces(); ++f)
-    if (!triangle_angles(face_lengths(mesh, f, l.data())).valid) bad.push_back(f);
-  return bad;
-}
-
 struct AnglesAreasOptions {
   NewtonOptions newton;            ///< the circle pattern solve
   double capacity_tolerance = 1e-12;  ///< max relative error of the dual areas

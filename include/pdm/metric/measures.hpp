@@ -71,6 +71,15 @@ inline std::vector<double> inversive_distances(const SurfaceMesh<>& mesh, std::s
   return eta;
 }
 
+/// Faces whose lengths violate (6.1) (the minimizer of the extended P there
+/// is no metric).
+inline std::vector<Index> faces_violating_triangle_inequality(const SurfaceMesh<>& mesh, std::span<const double> l) {
+  std::vector<Index> bad;
+  for (Index f = 0; f < mesh.num_faces(); ++f)
+    if (!triangle_angles(face_lengths(mesh, f, l.data())).valid) bad.push_back(f);
+  return bad;
+}
+
 /// A weighted triangulation of `mesh` with the metric (l, w).
 inline WeightedTriangulation<> weighted_triangulation(const SurfaceMesh<>& mesh, const AugmentedMetric& m) {
   SurfaceMesh<> copy = mesh;
