@@ -11,3 +11,7 @@ foreach(src ${bench_sources})
     target_include_directories(${name} SYSTEM PRIVATE /usr/include/voro++)
   endif()
 endforeach()
+# The metric round trips use Ceres (6.4.2).
+if(TARGET bench_metric)
+  target_link_libraries(bench_metric PRIVATE pdm::metric)
+endif()

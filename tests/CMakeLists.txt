@@ -31,6 +31,9 @@ pdm_add_test_folder(metric pdm::metric)
 if(TARGET test_io AND TARGET pdm_tool)
   add_dependencies(test_io pdm_tool)
 endif()
+if(TARGET test_metric AND TARGET pdm_tool)
+  add_dependencies(test_metric pdm_tool)
+endif()
 
 add_subdirectory(consumer)
 

@@ -11,12 +11,12 @@
 // and edges no longer follow MESH: faces.txt and edges.txt then give them.
 #include <unsupported/Eigen/SparseExtra>
 
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "common.hpp"
+#include "vertex_weights.hpp"
 #include "pdm/io/mesh_io.hpp"
 #include "pdm/surface/dec.hpp"
 #include "pdm/surface/delaunay.hpp"
@@ -33,32 +33,10 @@ std::ofstream open_out(const std::filesystem::path& path) {
   return out;
 }
 
-std::vector<double> load_weights(const std::string& mesh_path, const std::string& weights_path, pdm::Index n) {
-  auto is_ply = [](const std::string& p) {
-    std::string e = std::filesystem::path(p).extension().string();
-    for (auto& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return e == ".ply";
-  };
-  if (!weights_path.empty()) {
-    if (is_ply(weights_path)) {
-      auto w = pdm::read_ply_vertex_property(weights_path, "weight");
-      if (!w) throw pdm_tool::user_error("--weights " + weights_path + ": the PLY file has no vertex property 'weight'");
-      if (pdm::Index(w->size()) != n)
-        throw pdm_tool::user_error("--weights " + weights_path + ": " + std::to_string(w->size()) + " weights for " +
-                                   std::to_string(n) + " vertices");
-      return *w;
-    }
-    return pdm::read_weights(weights_path, n);
-  }
-  if (is_ply(mesh_path))
-    if (auto w = pdm::read_ply_vertex_property(mesh_path, "weight")) return *w;
-  return std::vector<double>(n, 0.0);
-}
-
 void run(const std::string& mesh_path, const std::string& weights_path, bool delaunay, const std::string& out_dir) {
   namespace fs = std::filesystem;
   pdm::WeightedTriangulation<> wt(pdm::read_surface_mesh(mesh_path));
-  wt.set_weights(load_weights(mesh_path, weights_path, wt.size()));
+  wt.set_weights(pdm_tool::load_vertex_weights(mesh_path, weights_path, wt.size()));
   wt.update();
   pdm::DelaunayReport report;
   if (delaunay) report = pdm::make_weighted_delaunay(wt);

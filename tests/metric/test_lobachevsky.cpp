@@ -2,7 +2,7 @@
 // computed independently of its Clausen series:
 //  - quadrature: log(2 sin t) = log 2 + log t + log(π - t) + log(sin t / (t (π - t))),
 //    the first three integrated in closed form, the last (analytic on [0, π])
-//    by composite 24-point Gauss–Legendre in long double;
+//    by composite 24-point Gauss–Legendre (8 panels);
 //  - closed values: Л(π/4) = G/2 (Catalan's constant G = Cl_2(π/2)),
 //    Л(π/6) = Gi/2 (Gieseking's constant Gi = Cl_2(π/3)), Л(π/2) = 0,
 //    and Л(π/6) = (3/2) Л(π/3) from the duplication formula;
@@ -14,6 +14,7 @@
 #include <numbers>
 #include <random>
 
+#include "pdm/metric/inversive.hpp"  // the Gauss–Legendre rule
 #include "pdm/metric/lobachevsky.hpp"
 
 namespace {
@@ -21,29 +22,8 @@ namespace {
 using pdm::metric::lobachevsky;
 constexpr long double pi = std::numbers::pi_v<long double>;
 
-/// Gauss–Legendre nodes and weights on [-1, 1] (Newton on the roots of P_n).
-std::vector<std::pair<long double, long double>> gauss_legendre(int n) {
-  std::vector<std::pair<long double, long double>> r(n);
-  for (int i = 0; i < n; ++i) {
-    long double x = std::cos(pi * (i + 0.75L) / (n + 0.5L)), dp = 1;
-    for (int it = 0; it < 100; ++it) {
-      long double p0 = 1, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const long double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-        p0 = p1, p1 = p2;
-      }
-      dp = n * (x * p1 - p0) / (x * x - 1);
-      const long double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-20L) break;
-    }
-    r[i] = {x, 2 / ((1 - x * x) * dp * dp)};
-  }
-  return r;
-}
-
 long double reference(long double x) {  // 0 < x < π
-  static const auto rule = gauss_legendre(24);
+  static const auto rule = pdm::metric::detail::gauss_legendre_unit(24);  // on [0, 1]
   auto smooth = [](long double t) {
     return t == 0 ? -std::log(pi) : std::log(std::sin(t) / (t * (pi - t)));  // analytic on [0, π)
   };
@@ -51,7 +31,7 @@ long double reference(long double x) {  // 0 < x < π
   long double integral = 0;
   for (int p = 0; p < panels; ++p) {
     const long double a = x * p / panels, b = x * (p + 1) / panels;
-    for (const auto& [node, w] : rule) integral += w * (b - a) / 2 * smooth((a + b) / 2 + (b - a) / 2 * node);
+    for (const auto& [node, w] : rule) integral += w * (b - a) * smooth(a + (b - a) * node);
   }
   const long double log_t = x * std::log(x) - x;                                              // ∫ log t
   const long double log_pi_t = pi * std::log(pi) - pi - (pi - x) * std::log(pi - x) + (pi - x);  // ∫ log(π - t)

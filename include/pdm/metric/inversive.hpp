@@ -16,9 +16,9 @@
 // E has no elementary closed form (Guo and Luo define it as the integral of
 // the closed 1-form Σ (θ̄_i - θ_i) du_i; its closed forms involve volumes of
 // hyperideal polyhedra). We minimize it through its gradient system: Newton
-// on Δ δu = θ - θ̄ with the gradient-norm line search of convex_newton, and
-// offer E itself (for tests) as that integral along a segment, by
-// Gauss–Legendre quadrature (packing_energy). Outside (6.1) the angles are
+// on Δ δu = θ - θ̄, whose line search measures E's change along a step as
+// the integral of ∇E (5-point Gauss–Legendre), and offer E itself (for
+// tests) as that integral along a segment (packing_energy, 20 points). Outside (6.1) the angles are
 // extended by (π, 0, 0) (triangle.hpp) as for P.
 #include <Eigen/Sparse>
 #include <numbers>
@@ -28,13 +28,17 @@
 
 namespace pdm::metric {
 
-/// l_ij from (6.16) for vertex scalings u.
+/// l_ij from (6.16) for vertex scalings u; NaN for an edge whose radii
+/// differ from r_0 by more than e^100 (diverging scalings: an unreachable
+/// target), so that the line search rejects such steps.
 inline std::vector<double> packing_lengths(const SurfaceMesh<>& mesh, std::span<const double> eta,
                                            const Eigen::VectorXd& u) {
   std::vector<double> l(mesh.num_edges());
   for (Index e = 0; e < mesh.num_edges(); ++e) {
     const double ui = u[mesh.edge(e)[0]], uj = u[mesh.edge(e)[1]];
-    l[e] = std::sqrt(std::exp(2 * ui) + std::exp(2 * uj) + 2 * std::exp(ui + uj) * eta[e]);
+    const bool sane = std::abs(ui - u[0]) <= 100 && std::abs(uj - u[0]) <= 100;
+    l[e] = sane ? std::sqrt(std::exp(2 * ui) + std::exp(2 * uj) + 2 * std::exp(ui + uj) * eta[e])
+                : std::numeric_limits<double>::quiet_NaN();
   }
   return l;
 }
@@ -49,6 +53,8 @@ class CirclePackingEnergy {
   }
 
   std::optional<double> energy(const Eigen::VectorXd&) const { return std::nullopt; }
+  /// E(trial) - E(u) along the segment (5-point Gauss–Legendre), for the line search.
+  double energy_change(const Eigen::VectorXd& u, const Eigen::VectorXd& trial) const;
   /// ∇E = θ̄ - θ.
   void gradient(const Eigen::VectorXd& u, Eigen::VectorXd& g) const {
     g = Eigen::Map<const Eigen::VectorXd>(target_.data(), Index(target_.size()));
@@ -66,9 +72,9 @@ class CirclePackingEnergy {
       const auto fl = face_lengths(mesh_, f, l.data());
       if (!triangle_angles(fl).valid) continue;  // angles constant outside (6.1)
       const auto& c = mesh_.face(f);
-      const auto layout = surface_detail::layout_face(fl[0], fl[1], fl[2]);
-      const auto m = surface_detail::face_measures(layout, {std::exp(2 * u[c[0]]), std::exp(2 * u[c[1]]),
-                                                            std::exp(2 * u[c[2]])});
+      const std::array<double, 3> w{std::exp(2 * u[c[0]]), std::exp(2 * u[c[1]]), std::exp(2 * u[c[2]])};
+      if (!std::isfinite(w[0] + w[1] + w[2] + fl[0] + fl[1] + fl[2])) continue;  // diverging scalings
+      const auto m = surface_detail::face_measures(surface_detail::layout_face(fl[0], fl[1], fl[2]), w);
       for (int k = 0; k < 3; ++k) {  // halfedge k joins corners k and k+1: ⋆ = h / l (5.9)
         const int k1 = (k + 1) % 3;
         const double s = m.height[k] / fl[k];
@@ -88,39 +94,55 @@ class CirclePackingEnergy {
   FaceBlockPattern hessian_;
 };
 
+namespace detail {
+
+/// Gauss–Legendre nodes and weights on [0, 1] (Newton on the roots of P_n).
+inline std::vector<std::pair<double, double>> gauss_legendre_unit(int n) {
+  std::vector<std::pair<double, double>> r(n);
+  for (int i = 0; i < n; ++i) {
+    long double x = std::cos(std::numbers::pi_v<long double> * (i + 0.75L) / (n + 0.5L)), dp = 1;
+    for (int it = 0; it < 100; ++it) {
+      long double p0 = 1, p1 = x;
+      for (int k = 2; k <= n; ++k) {
+        const long double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1, p1 = p2;
+      }
+      dp = n * (x * p1 - p0) / (x * x - 1);
+      const long double dx = p1 / dp;
+      x -= dx;
+      if (std::abs(dx) < 1e-19L) break;
+    }
+    r[i] = {double((1 + x) / 2), double(1 / ((1 - x * x) * dp * dp))};  // weight 2/((1-x²)P'²), halved
+  }
+  return r;
+}
+
+/// ∫_0^1 ∇E(a + s (b - a)) · (b - a) ds by an n-point rule: E(b) - E(a).
+inline double integrate_gradient(const CirclePackingEnergy& p, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                 const std::vector<std::pair<double, double>>& rule) {
+  const Eigen::VectorXd d = b - a;
+  Eigen::VectorXd g;
+  double sum = 0;
+  for (const auto& [s, w] : rule) {
+    p.gradient(a + s * d, g);
+    sum += w * g.dot(d);
+  }
+  return sum;
+}
+
+}  // namespace detail
+
+inline double CirclePackingEnergy::energy_change(const Eigen::VectorXd& u, const Eigen::VectorXd& trial) const {
+  static const auto rule = detail::gauss_legendre_unit(5);
+  return detail::integrate_gradient(*this, u, trial, rule);
+}
+
 /// E(u) - E(u_ref) = ∫_0^1 ∇E(u_ref + s (u - u_ref)) · (u - u_ref) ds, by
 /// 20-point Gauss–Legendre quadrature (exact to rounding where the segment
 /// stays inside (6.1), the integrand being analytic there).
 inline double packing_energy(const CirclePackingEnergy& p, const Eigen::VectorXd& u, const Eigen::VectorXd& u_ref) {
-  // nodes on [0, 1] and weights, from the Legendre polynomial P_20 (Newton on its roots)
-  static const auto rule = [] {
-    constexpr int n = 20;
-    std::array<std::pair<double, double>, n> r{};
-    for (int i = 0; i < n; ++i) {
-      long double x = std::cos(std::numbers::pi_v<long double> * (i + 0.75L) / (n + 0.5L)), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        long double p0 = 1, p1 = x;
-        for (int k = 2; k <= n; ++k) {
-          const long double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-          p0 = p1, p1 = p2;
-        }
-        dp = n * (x * p1 - p0) / (x * x - 1);
-        const long double dx = p1 / dp;
-        x -= dx;
-        if (std::abs(dx) < 1e-19L) break;
-      }
-      r[i] = {double((1 + x) / 2), double(1 / ((1 - x * x) * dp * dp))};  // weight 2/((1-x²)P'²) halved
-    }
-    return r;
-  }();
-  const Eigen::VectorXd d = u - u_ref;
-  Eigen::VectorXd g;
-  double sum = 0;
-  for (const auto& [s, w] : rule) {
-    p.gradient(u_ref + s * d, g);
-    sum += w * g.dot(d);
-  }
-  return sum;
+  static const auto rule = detail::gauss_legendre_unit(20);
+  return detail::integrate_gradient(p, u_ref, u, rule);
 }
 
 struct InversiveOptions {

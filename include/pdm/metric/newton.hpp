@@ -6,8 +6,10 @@
 //   (H + μ I) δ = -g with one unknown pinned (the gauge) and μ ∝ ‖g‖,
 //   CHOLMOD through SpdSolver;
 //   a backtracking line search that accepts a step when the energy meets
-//   Armijo's condition or, where energy differences drown in rounding near
-//   the solution, when the gradient norm falls by (1 - t/4);
+//   Armijo's condition (energy values, or for an energy known only through
+//   its gradient the integral of the gradient along the step) or, where
+//   energy differences drown in rounding near the solution, when the
+//   gradient norm falls by (1 - t/4);
 //   stop at ‖g‖ <= tolerance · scale (the targets' norm).
 // Why not Ceres here: its GradientProblemSolver has only line-search
 // quasi-Newton methods (L-BFGS: hundreds of iterations at 10^6 unknowns), and
@@ -109,17 +111,21 @@ namespace detail {
 /// and μ -> 0 keeps the local quadratic convergence); μ grows if the
 /// factorization still fails.
 template <class Problem>
-bool newton_direction(Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& g, double regularization,
-                      SpdSolver<double>& solver, Eigen::VectorXd& step) {
+bool newton_direction(Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& g, double scale,
+                      double regularization, SpdSolver<double>& solver, Eigen::VectorXd& step) {
   Eigen::VectorXd rhs = -g;
   rhs[p.pinned()] = 0;
   double mu = regularization * g.cwiseAbs().maxCoeff();
-  for (int attempt = 0; attempt < 4; ++attempt, mu = std::max(10 * mu, 1e-12)) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
     FaceBlockPattern& h = p.hessian(x);
     h.pin(p.pinned());
+    if (attempt > 0) mu = std::max(100 * mu, 1e-8 * h.max_diagonal());
     if (mu > 0) h.shift_diagonal(mu);
-    if (solver.factorize(h.matrix())) {
-      step = solver.solve(rhs);
+    // inexact Newton: CG preconditioned by the last factor (SpdSolver::solve_near)
+    // to a relative residual that shrinks with the gradient, refactorizing when slow
+    const double cg_tolerance = std::clamp(1e-2 * g.norm() / scale, 1e-14, 1e-4);
+    step.setZero(rhs.size());
+    if (solver.solve_near(h.matrix(), rhs, step, cg_tolerance)) {
       step[p.pinned()] = 0;
       return step.allFinite();
     }
@@ -129,12 +135,32 @@ bool newton_direction(Problem& p, const Eigen::VectorXd& x, const Eigen::VectorX
 
 }  // namespace detail
 
+namespace detail {
+
+/// E(trial) - E(x): the problem's own difference when it has one
+/// (energy_change: an energy known only through its gradient), else the
+/// difference of its energy values; nullopt without either.
+template <class Problem>
+std::optional<double> energy_change(Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& trial,
+                                    const std::optional<double>& energy_x, std::optional<double>& energy_trial) {
+  if constexpr (requires { p.energy_change(x, trial); }) {
+    return p.energy_change(x, trial);
+  } else {
+    energy_trial = p.energy(trial);
+    if (!energy_x || !energy_trial) return std::nullopt;
+    return *energy_trial - *energy_x;
+  }
+}
+
+}  // namespace detail
+
 /// Minimizes a convex energy over x (in place). Problem provides
 ///   void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g);
 ///   FaceBlockPattern& hessian(const Eigen::VectorXd& x);   // filled
 ///   std::optional<double> energy(const Eigen::VectorXd& x);
 ///   Index pinned() const;                                  // gauge unknown
-/// and `scale` is the norm the gradient tolerance is relative to.
+/// and optionally double energy_change(x, trial) (see detail::energy_change);
+/// `scale` is the norm the gradient tolerance is relative to.
 template <class Problem>
 MetricResult convex_newton(Problem& p, Eigen::VectorXd& x, double scale, const NewtonOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
@@ -156,17 +182,19 @@ MetricResult convex_newton(Problem& p, Eigen::VectorXd& x, double scale, const N
     if (!std::isfinite(norm)) return finish(false, "the gradient is not finite");
     if (norm <= opt.tolerance * scale) return finish(true, "gradient below tolerance");
     if (r.iterations == opt.max_iterations) return finish(false, "iteration limit reached");
-    if (!detail::newton_direction(p, x, g, opt.regularization, solver, step)) return finish(false, "singular Hessian");
+    if (!detail::newton_direction(p, x, g, scale, opt.regularization, solver, step)) return finish(false, "singular Hessian");
     const double slope = g.dot(step);
     double t = 1;
     bool accepted = false;
     for (int k = 0; k <= opt.max_halvings && !accepted; ++k, t /= 2) {
       const Eigen::VectorXd trial = x + t * step;
       p.gradient(trial, g_trial);
-      const std::optional<double> e_trial = energy ? p.energy(trial) : std::nullopt;
-      const bool armijo = energy && e_trial && *e_trial <= *energy + 1e-4 * t * slope;
+      if (!g_trial.allFinite()) continue;  // e.g. lengths overflowing: too long a step
+      std::optional<double> e_trial;
+      const std::optional<double> change = detail::energy_change(p, x, trial, energy, e_trial);
+      const bool armijo = change && *change <= 1e-4 * t * slope;
       // energy differences below rounding: judge by the gradient norm
-      const bool in_rounding = !energy || -t * slope <= 1e-10 * (1 + std::abs(*energy));
+      const bool in_rounding = !change || -t * slope <= 1e-10 * (1 + std::abs(energy.value_or(0)));
       const bool smaller_gradient = in_rounding && g_trial.norm() <= (1 - t / 4) * norm;
       if (armijo || smaller_gradient) {
         x = trial;
@@ -177,6 +205,9 @@ MetricResult convex_newton(Problem& p, Eigen::VectorXd& x, double scale, const N
     }
     if (!accepted) return finish(false, "line search failed: no step decreases the energy or the gradient");
     ++r.iterations;
+#ifdef PDM_METRIC_TRACE
+    std::fprintf(stderr, "it %d t %g |g| %.3e\n", r.iterations, 2 * t, g.norm());
+#endif
   }
 }
 
