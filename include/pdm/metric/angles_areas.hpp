@@ -57,9 +57,13 @@ class CirclePatternEnergy {
   /// The non-conforming cotan Laplacian (proof of Theorem 6.4.2).
   FaceBlockPattern& hessian(const Eigen::VectorXd& u) {
     hessian_.clear();
+    extended_ = 0;
     for (Index f = 0; f < mesh_.num_faces(); ++f) {
       const TriangleAngles t = angles(u, f);
-      if (!t.valid) continue;  // linear outside (6.1)
+      if (!t.valid) {  // linear outside (6.1)
+        ++extended_;
+        continue;
+      }
       for (int k = 0; k < 3; ++k) {
         const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
         hessian_.add(std::size_t(f), k, k, t.cot[k1] + t.cot[k2]);
@@ -70,6 +74,7 @@ class CirclePatternEnergy {
     return hessian_;
   }
   Index pinned() const { return 0; }
+  Index extended_faces() const { return extended_; }
 
  private:
   TriangleAngles angles(const Eigen::VectorXd& u, Index f) const {
@@ -80,6 +85,7 @@ class CirclePatternEnergy {
   const SurfaceMesh<>& mesh_;
   std::vector<double> target_;
   FaceBlockPattern hessian_;
+  Index extended_ = 0;
 };
 
 struct AnglesAreasOptions {

@@ -67,13 +67,20 @@ class CirclePackingEnergy {
   /// ∇²E = Δ of (l(u), e^{2u}), assembled per face from the heights (5.3).
   FaceBlockPattern& hessian(const Eigen::VectorXd& u) {
     hessian_.clear();
+    extended_ = 0;
     const std::vector<double> l = packing_lengths(mesh_, eta_, u);
     for (Index f = 0; f < mesh_.num_faces(); ++f) {
       const auto fl = face_lengths(mesh_, f, l.data());
-      if (!triangle_angles(fl).valid) continue;  // angles constant outside (6.1)
+      if (!triangle_angles(fl).valid) {  // angles constant outside (6.1)
+        ++extended_;
+        continue;
+      }
       const auto& c = mesh_.face(f);
       const std::array<double, 3> w{std::exp(2 * u[c[0]]), std::exp(2 * u[c[1]]), std::exp(2 * u[c[2]])};
-      if (!std::isfinite(w[0] + w[1] + w[2] + fl[0] + fl[1] + fl[2])) continue;  // diverging scalings
+      if (!std::isfinite(w[0] + w[1] + w[2] + fl[0] + fl[1] + fl[2])) {  // diverging scalings
+        ++extended_;
+        continue;
+      }
       const auto m = surface_detail::face_measures(surface_detail::layout_face(fl[0], fl[1], fl[2]), w);
       for (int k = 0; k < 3; ++k) {  // halfedge k joins corners k and k+1: ⋆ = h / l (5.9)
         const int k1 = (k + 1) % 3;
@@ -87,11 +94,13 @@ class CirclePackingEnergy {
     return hessian_;
   }
   Index pinned() const { return 0; }
+  Index extended_faces() const { return extended_; }
 
  private:
   const SurfaceMesh<>& mesh_;
   std::vector<double> target_, eta_;
   FaceBlockPattern hessian_;
+  Index extended_ = 0;
 };
 
 namespace detail {

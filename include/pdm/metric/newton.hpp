@@ -106,19 +106,22 @@ class FaceBlockPattern {
 namespace detail {
 
 /// A solve of (H + μ I) δ = -g with H's row and column `pin` replaced by
-/// the identity, μ = regularization ‖g‖_∞ (regularized Newton: Li, Fukushima,
-/// Qi and Yamashita 2004; H is singular where faces are extended past (6.1),
-/// and μ -> 0 keeps the local quadratic convergence); μ grows if the
+/// the identity; μ = regularization ‖g‖_∞ when some faces are extended past
+/// (6.1), where H is singular (regularized Newton: Li, Fukushima, Qi and
+/// Yamashita 2004), else 0 (a μ ∝ ‖g‖ everywhere slows the low modes of
+/// large meshes, whose eigenvalues are O(1/n)); μ grows if the
 /// factorization still fails.
 template <class Problem>
 bool newton_direction(Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& g, double scale,
                       double regularization, SpdSolver<double>& solver, Eigen::VectorXd& step) {
   Eigen::VectorXd rhs = -g;
   rhs[p.pinned()] = 0;
-  double mu = regularization * g.cwiseAbs().maxCoeff();
+  double mu = 0;
   for (int attempt = 0; attempt < 5; ++attempt) {
     FaceBlockPattern& h = p.hessian(x);
     h.pin(p.pinned());
+    // μ only where faces are extended past (6.1): elsewhere H's kernel is the gauge, pinned
+    if (attempt == 0 && p.extended_faces() > 0) mu = regularization * g.cwiseAbs().maxCoeff();
     if (attempt > 0) mu = std::max(100 * mu, 1e-8 * h.max_diagonal());
     if (mu > 0) h.shift_diagonal(mu);
     // inexact Newton: CG preconditioned by the last factor (SpdSolver::solve_near)
@@ -159,6 +162,7 @@ std::optional<double> energy_change(Problem& p, const Eigen::VectorXd& x, const 
 ///   FaceBlockPattern& hessian(const Eigen::VectorXd& x);   // filled
 ///   std::optional<double> energy(const Eigen::VectorXd& x);
 ///   Index pinned() const;                                  // gauge unknown
+///   Index extended_faces() const;  // faces outside (6.1) at the last hessian()
 /// and optionally double energy_change(x, trial) (see detail::energy_change);
 /// `scale` is the norm the gradient tolerance is relative to.
 template <class Problem>
