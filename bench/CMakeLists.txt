@@ -18,3 +18,7 @@ endif()
 if(TARGET bench_masonry)
   target_link_libraries(bench_masonry PRIVATE pdm::masonry)
 endif()
+# The metric round trips use Ceres (6.4.2).
+if(TARGET bench_metric)
+  target_link_libraries(bench_metric PRIVATE pdm::metric)
+endif()
