@@ -96,6 +96,10 @@ FluidParticles<D> sampled_particles(const AnyDomain<D>& domain, Index n,
   bo.seed = options.seed;
   bo.max_iterations = std::max(options.alternations, 1);
   bo.max_restarts = 0;
+  // V̄_i are the sampled cells' own volumes (below), so the masses follow the
+  // sampling whatever its capacity error; a quadrature density (steep ones in
+  // 3D) does not let that error fall much below 1e-9.
+  bo.final_tolerance = 1e-6;
   blue_noise(pd, rho, bo);
   std::vector<double> volumes(n);
   for (Index i = 0; i < n; ++i) volumes[i] = pd.volume(i);
