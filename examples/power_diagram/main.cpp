@@ -34,10 +34,11 @@ bool run(int n) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   pdm::PointList<D> sites;
   std::vector<double> weights;
+  const double spacing2 = domain.volume() / n;  // squared mean spacing, roughly
   while (int(sites.size()) < n) {  // uniform in Ω by rejection
     pdm::Vec<D> x;
     for (int k = 0; k < D; ++k) x[k] = u(rng);
-    if (x.template lpNorm<1>() < 0.999) sites.push_back(x), weights.push_back(0.01 * std::abs(u(rng)));
+    if (x.template lpNorm<1>() < 0.999) sites.push_back(x), weights.push_back(0.2 * spacing2 * std::abs(u(rng)));
   }
   pdm::PowerDiagram<D> pd(domain, sites, weights);
 
@@ -54,7 +55,7 @@ bool run(int n) {
   std::vector<pdm::Vec<D>> flux(n, pdm::Vec<D>::Zero());
   for (pdm::Index i = 0; i < n; ++i) {
     total += pd.volume(i);
-    moment += pd.volume(i) * pd.centroid(i);
+    if (!pd.is_hidden(i)) moment += pd.volume(i) * pd.centroid(i);  // a hidden cell has no centroid
     flux[i] = pd.boundary_normal_integral(i);
   }
   for (const auto& f : pd.facets()) {
