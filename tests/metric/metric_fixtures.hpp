@@ -29,17 +29,7 @@ inline pdm::SurfaceMesh<> torus_mesh(int nu, int nv, double R = 1, double r = 0.
     }
   Faces f;
   auto id = [&](int i, int j) { return Index(((j + nv) % nv) * nu + (i + nu) % nu); };
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) {
-      const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
-      if ((i + j) % 2 == 0) {
-        f.push_back({a, b, c});
-        f.push_back({a, c, d});
-      } else {
-        f.push_back({a, b, d});
-        f.push_back({b, c, d});
-      }
-    }
+  split_quads(f, nu, nv, id);
   return pdm::SurfaceMesh<>(std::move(p), std::move(f));
 }
 
