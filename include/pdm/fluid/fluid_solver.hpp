@@ -150,6 +150,7 @@ class FluidSolver {
   CapacityState<D> capacity_;
   SpdSolver<double> pressure_solver_;
   SparseMatrix<double> divergence_, gradient_;  // D and G of the current diagram
+  SparseMatrix<double> laplacian_;              // Δ (2.17) of it, when viscosity or surface tension need it
   Eigen::VectorXd tension_gradient_;            // G_τ of the pressure jumps τκ (4.4.4); empty: none
   double time_ = 0;
   int steps_ = 0;

@@ -146,6 +146,7 @@ FluidStepReport<D> FluidSolver<D>::step(double dt) {
   detail::FluidClock clock, total;
   divergence_ = divergence(diagram_);             // D (2.8) and G (2.15) of this diagram
   gradient_ = particle_gradient(divergence_);
+  if (options_.viscosity != 0 || options_.surface_tension != 0) laplacian_ = laplacian(diagram_);  // (2.17)
   apply_external_forces(dt);                      // line 1
   r.seconds.forces = clock.lap();
   compute_pressure(dt, r);                        // line 2
@@ -198,11 +199,10 @@ void FluidSolver<D>::apply_external_forces(double dt) {
     for (Index i = 0; i < n; ++i) accel[i] += options_.buoyancy * p_.temperature[i] * up;
   }
   if (options_.viscosity != 0) {
-    const SparseMatrix<double> delta = laplacian(diagram_);  // (2.17)
     for (int k = 0; k < D; ++k) {
       detail::FluidVector vk(n);
       for (Index i = 0; i < n; ++i) vk[i] = p_.velocity[i][k];
-      const detail::FluidVector lv = delta * vk;
+      const detail::FluidVector lv = laplacian_ * vk;
       for (Index i = 0; i < n; ++i) accel[i][k] -= options_.viscosity * lv[i] / p_.target_volume[i];  // ν L v
     }
   }
@@ -365,8 +365,7 @@ Eigen::VectorXd FluidSolver<D>::interface_curvature() const {
   Eigen::VectorXd c(n), k = Eigen::VectorXd::Zero(n);
   if (!(*hi > *lo)) return k;
   for (Index i = 0; i < n; ++i) c[i] = (p_.density[i] - *lo) / (*hi - *lo);
-  const SparseMatrix<double> delta = laplacian(diagram_);
-  for (int sweep = 0; sweep < 2; ++sweep) c -= 0.5 * (delta * c).cwiseQuotient(delta.diagonal());
+  for (int sweep = 0; sweep < 2; ++sweep) c -= 0.5 * (laplacian_ * c).cwiseQuotient(laplacian_.diagonal());
   const Eigen::VectorXd gc = gradient_ * c;
   const double h = std::pow(diagram_.domain_volume() / double(n), 1.0 / D);
   Eigen::VectorXd normal = Eigen::VectorXd::Zero(n * D);
