@@ -8,6 +8,8 @@
 // 12), recentering, heat; newton = capacity Newton steps per step; cg =
 // pressure CG iterations per step; recentered = fraction of steps that ran
 // lines 9-12. The initial particles are built once per size (not timed).
+// Arguments: particles, threads, pressure preconditioner (1 multigrid, the
+// default; 0 the Cholesky factor of an earlier step).
 //
 //   build/release/bench/bench_fluid --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
@@ -64,7 +66,9 @@ template <int D>
 void run(benchmark::State& state, const pdm::AnyDomain<D>& domain, const pdm::FluidParticles<D>& particles,
          double dt) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
-  pdm::FluidSolver<D> solver(domain, particles);
+  pdm::FluidOptions<D> options;
+  options.pressure_preconditioner = state.range(2) ? pdm::Preconditioner::multigrid : pdm::Preconditioner::cholesky;
+  pdm::FluidSolver<D> solver(domain, particles, options);
   pdm::FluidTimings sum;
   double newton = 0, cg = 0, recentered = 0, steps = 0;
   for (auto _ : state) {
@@ -93,15 +97,15 @@ void BM_TaylorGreen2D(benchmark::State& state) {
   run<2>(state, pdm::PeriodicBox<2>(), cached<2>(state.range(0), taylor_green), 0.005);
 }
 BENCHMARK(BM_TaylorGreen2D)
-    ->ArgsProduct({{5000, 20000}, {1, 2}})
+    ->ArgsProduct({{5000, 20000}, {1, 2}, {0, 1}})
     ->Iterations(20)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TaylorGreen2D)->Args({250000, 2})->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TaylorGreen2D)->Args({250000, 2, 1})->Iterations(3)->Unit(benchmark::kMillisecond);
 
 void BM_Vortex3D(benchmark::State& state) {
   run<3>(state, pdm::Box<3>(), cached<3>(state.range(0), vortex3d), 0.01);
 }
-BENCHMARK(BM_Vortex3D)->ArgsProduct({{32000}, {1, 2}})->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Vortex3D)->ArgsProduct({{32000}, {1, 2}, {1}})->Iterations(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

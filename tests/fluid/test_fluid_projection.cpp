@@ -110,6 +110,27 @@ TEST(FluidPressure, ProjectionRemovesTheDivergence) {
   }
 }
 
+// The pressure does not depend on how its CG is preconditioned: the
+// multigrid V-cycle (default) and an earlier step's Cholesky factor solve
+// (4.1) to the same relative residual 1e-11, so the trajectories agree to
+// round-off amplified by a few steps.
+TEST(FluidPressure, PreconditionersGiveTheSamePressure) {
+  const pdm::AnyDomain<2> domain = pdm::Box<2>();
+  const auto particles = random_flow_particles(domain, 400, 7);
+  auto run = [&](pdm::Preconditioner preconditioner) {
+    pdm::FluidOptions<2> options;
+    options.gravity = P2(0, -1);
+    options.pressure_preconditioner = preconditioner;
+    pdm::FluidSolver<2> solver(domain, particles, options);
+    for (int s = 0; s < 4; ++s) EXPECT_LE(solver.step(0.005).relative_divergence(), 1e-10);
+    return Eigen::Map<const Eigen::VectorXd>(solver.particles().pressure.data(), solver.size()).eval();
+  };
+  const Eigen::VectorXd multigrid = run(pdm::Preconditioner::multigrid);
+  const Eigen::VectorXd cholesky = run(pdm::Preconditioner::cholesky);
+  ASSERT_GT(cholesky.norm(), 0.1);
+  EXPECT_LT((multigrid - cholesky).norm(), 1e-8 * cholesky.norm());
+}
+
 // No external force on a torus: Σ m v is kept (the pressure forces cancel
 // in pairs, D annihilating translations).
 TEST(FluidInvariants, MomentumIsConservedOnATorus) {

@@ -50,6 +50,10 @@ struct FluidOptions {
   double stiffness = 0;              ///< κ of the state equation p = κ(ρ - ρ̄) (4.2)
   double capacity_tolerance = 1e-3;  ///< max relative volume error of each capacity solve (thesis 4.5: 0.1%)
   double pressure_tolerance = 1e-11; ///< relative residual of the pressure solve (4.1)
+  /// How the pressure CG is preconditioned: the smoothed-aggregation V-cycle
+  /// (kept and refreshed across steps) or the Cholesky factor of an earlier
+  /// step's matrix (refactorized when CG stalls).
+  Preconditioner pressure_preconditioner = Preconditioner::multigrid;
   double recenter_threshold = 1e-3;  ///< skip lines 9-12 when every |q_i - b_i| <= this · bbox diagonal
   /// Boundary parts with no slip. Part k < H is the k-th hyperplane of the
   /// domain's halfspaces() (Box: -x0, +x0, -x1, +x1, ...; ConvexPolytope: its

@@ -255,6 +255,7 @@ void FluidSolver<D>::compute_pressure(double dt, FluidStepReport<D>& report) {
   system.makeCompressed();
   detail::FluidVector delta;
   const int cg = pressure_solver_.cg_iterations();
+  pressure_solver_.set_preconditioner(options_.pressure_preconditioner);
   if (rhs.norm() > 0 && !pressure_solver_.solve_near(system, rhs, delta, options_.pressure_tolerance, 10))
     throw numerical_error("FluidSolver: the pressure system (4.1) is not positive definite");
   report.pressure_cg_iterations = pressure_solver_.cg_iterations() - cg;
