@@ -15,7 +15,8 @@ install(TARGETS pdm_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Programs a user copies (examples/<name>/: main.cpp and a CMakeLists.txt that
 # also builds on its own against an installed pdm). tests/CMakeLists.txt runs them.
-set(PDM_EXAMPLES power_diagram capacity_on_a_surface your_own_density your_own_complex)
+set(PDM_EXAMPLES power_diagram capacity_on_a_surface your_own_density your_own_complex
+    fluid_from_cpp metric_round_trip masonry_form_finding)
 foreach(example ${PDM_EXAMPLES})
   add_subdirectory(${example})
   target_link_libraries(${example} PRIVATE pdm_warnings)

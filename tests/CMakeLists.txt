@@ -54,6 +54,8 @@ add_subdirectory(consumer)
 # Every example runs and checks its own result (its exit status).
 set(example_args_capacity_on_a_surface ${CMAKE_CURRENT_BINARY_DIR}/example-data/data/meshes/elephant.off)
 set(example_args_your_own_density ${CMAKE_CURRENT_BINARY_DIR}/your_own_density.svg)
+set(example_args_metric_round_trip ${example_args_capacity_on_a_surface})
+set(example_args_masonry_form_finding ${CMAKE_CURRENT_BINARY_DIR}/masonry_form_finding.off)
 foreach(cgal_tarball /usr/share/doc/libcgal-dev/data.tar.gz /usr/share/doc/libcgal-demo/data.tar.gz)
   if(EXISTS ${cgal_tarball} AND NOT EXISTS ${example_args_capacity_on_a_surface})
     file(ARCHIVE_EXTRACT INPUT ${cgal_tarball} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/example-data
