@@ -2,8 +2,9 @@
 //
 // Well-centered mesh (thesis 6.5.1): minimizes S_b (6.18a) over the vertex
 // positions, kept on MESH's surface, and the weights (Poisson solve 6.19),
-// so that the dual vertices c_ijk move to the barycenters. Writes the mesh
-// (same connectivity), the weights with --weights, and reports on stderr the
+// so that the dual vertices c_ijk move to the barycenters, in rounds of edge
+// flips and L-BFGS (well_centered_mesh). Writes the mesh (on MESH's vertices,
+// its connectivity after the flips), the weights with --weights, and reports on stderr the
 // share of dual vertices inside their triangles (circumcentric, optimal
 // weights alone, positions and weights), the smallest angle, the distance to
 // the input surface and the solver's summary.

@@ -40,12 +40,14 @@ TEST(WellCentered, EveryDualVertexInsideOnAJitteredPlanarGrid) {
 }
 
 // The issue asks for >= 99% on CGAL's hand; this implementation reaches
-// about 80% (docs/meshing.md, "Known limits"): L-BFGS stalls where a thin
-// triangle is about to fold. What is tested is what holds: positions and
-// weights beat the circumcentric dual and the weights alone (Mullen et al.),
-// and the vertices stay on the input surface (the face centroids of the
-// flipped mesh leave it by up to 1.3% of the bounding-box diagonal).
-TEST(WellCentered, ImprovesCgalsHandWithinOnePercentOfItsSurface) {
+// 93% (docs/meshing.md, "Known limits"): each L-BFGS round stalls where a
+// thin triangle is about to fold, and the flips between rounds remove only
+// some of those. What is tested is what holds: positions and weights beat
+// the circumcentric dual and the weights alone (Mullen et al.) by far, no
+// face folds over, the rounds keep to the iteration budget, and the
+// vertices stay on the input surface (the face centroids of the flipped mesh
+// leave it by up to 2.6% of the bounding-box diagonal).
+TEST(WellCentered, ImprovesCgalsHandWithItsVerticesOnTheSurface) {
   const auto input = pdm::read_surface_mesh(cgal_mesh("hand.off"));
   const auto r = mesh::well_centered_mesh(input);
   const auto out = result_mesh(r);
@@ -57,11 +59,28 @@ TEST(WellCentered, ImprovesCgalsHandWithinOnePercentOfItsSurface) {
   EXPECT_GT(mullen, circumcentric);
   EXPECT_GT(after, mullen + 0.1) << "circumcentric " << circumcentric << ", " << r.iterations << " iterations, "
                                  << r.message;
+  EXPECT_GE(after, 0.9) << r.iterations << " iterations";
+  EXPECT_LE(r.iterations, mesh::DualMeshOptions{}.max_iterations);
+  const mesh::SurfaceConstraint unfolded(input);
+  for (Index f = 0; f < out.num_faces(); ++f) {  // normal along the input's at the centroid
+    const auto& t = out.face(f);
+    const V3 a = out.position(t[0]), b = out.position(t[1]), c = out.position(t[2]);
+    EXPECT_GT((b - a).cross(c - a).dot(unfolded.normal((a + b + c) / 3)), 0) << "face " << f;
+  }
   EXPECT_LT(r.final_energy, r.initial_energy);
   const mesh::SurfaceConstraint surface(input);
   const auto d = mesh::surface_distance(out, surface);
   EXPECT_LE(d.max_vertex, 1e-12);
   EXPECT_GT(d.max_centroid, 0.0);  // face centroids leave the curved surface
+}
+
+TEST(WellCentered, FlipRoundsKeepToTheIterationBudget) {
+  const auto input = pdm::read_surface_mesh(cgal_mesh("hand.off"));
+  mesh::DualMeshOptions o;
+  o.max_iterations = 3;
+  const auto r = mesh::well_centered_mesh(input, o);
+  EXPECT_LE(r.iterations, 3);
+  EXPECT_LT(r.final_energy, r.initial_energy);
 }
 
 TEST(WellCentered, ResultWeightsAreOptimalForTheResultPositions) {
@@ -134,6 +153,9 @@ TEST(DualMesh, RejectsBadOptionsAndStarts) {
                pdm::invalid_input);
   EXPECT_THROW(mesh::well_centered_mesh(input, with([](auto& o) { o.corner_angle_degrees = 200; })),
                pdm::invalid_input);
+  EXPECT_THROW(mesh::well_centered_mesh(input, with([](auto& o) { o.max_flip_dihedral_degrees = -1; })),
+               pdm::invalid_input);
+  EXPECT_THROW(mesh::well_centered_mesh(input, with([](auto& o) { o.flip_rounds = 0; })), pdm::invalid_input);
   pdm::PointList<3> start(input.positions().begin(), input.positions().end());
   EXPECT_THROW(mesh::incircle_packing(input, {}, std::span(start).first(5)), pdm::invalid_input);
   auto nan_start = start;

@@ -43,3 +43,19 @@ TEST(EdgeFlips, CapBetweenBentFacesIsKept) {
   EXPECT_TRUE(edge_set(f).count({2, 3}));
   EXPECT_FALSE(edge_set(f).count({0, 1}));
 }
+
+TEST(EdgeFlips, CallersFaceTestCanRefuseAFlip) {
+  // the flat cap above: flipped to (2, 3) unless the caller refuses a new face
+  const pdm::PointList<3> q{{0, 0, 0}, {2, 0, 0}, {1, 0.1, 0}, {1, -0.5, 0}};
+  const pdm::SurfaceMesh<> flat(q, Faces{{0, 1, 2}, {1, 0, 3}});
+  std::vector<V3> normals;
+  const pdm::meshing::FaceTest record = [&](const V3& a, const V3& b, const V3& c) {
+    normals.push_back((b - a).cross(c - a));
+    return true;
+  };
+  EXPECT_TRUE(edge_set(pdm::meshing::flip_non_delaunay_edges(flat, 20, record)).count({2, 3}));
+  ASSERT_EQ(normals.size(), 2u);  // the two new faces, oriented like the old ones (+z)
+  for (const auto& n : normals) EXPECT_GT(n[2], 0);
+  const pdm::meshing::FaceTest refuse = [](const V3&, const V3&, const V3&) { return false; };
+  EXPECT_EQ(edge_set(pdm::meshing::flip_non_delaunay_edges(flat, 20, refuse)), edge_set(flat));
+}

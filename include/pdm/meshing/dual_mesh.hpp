@@ -25,6 +25,7 @@
 #include <ceres/gradient_problem_solver.h>
 #include <ceres/manifold.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -56,9 +57,16 @@ struct DualMeshOptions {
   /// Keep the vertices on the input surface (default); false lets them move
   /// freely in space (the fold test still compares with the input's normals).
   bool stay_on_surface = true;
-  /// well_centered_mesh only: flip the input's non-Delaunay edges between
-  /// nearly coplanar faces first (edge_flips.hpp), so that caps do not fold.
+  /// well_centered_mesh only: flip the non-Delaunay edges between nearly
+  /// coplanar faces (edge_flips.hpp), so that caps do not fold, before the
+  /// optimization and again at its result, in rounds (see well_centered_mesh).
   bool flip_non_delaunay_edges = true;
+  /// Faces bent by more than this are not flipped (CGAL's hand: 20° gives
+  /// 80% of the dual vertices inside, 30° 93%; docs/meshing.md).
+  double max_flip_dihedral_degrees = 30;
+  /// At most this many rounds of flips then L-BFGS (the iterations of all
+  /// rounds together are at most max_iterations).
+  int flip_rounds = 8;
   /// Ceres' progress, one line per iteration, on stdout.
   bool progress = false;
 };
@@ -138,16 +146,19 @@ class ConstrainedPositions final : public ceres::Manifold {
   std::vector<Index> offset_;
 };
 
-/// The face of `energy`'s mesh that is degenerate or folded over (normal
-/// against the input surface's at its centroid) at positions x, or -1.
+/// Whether triangle (a, b, d) is proper: not degenerate, and its normal not
+/// against the input surface's at its centroid (not folded over).
+inline bool proper_face(const SurfaceConstraint& c, const Vec<3>& a, const Vec<3>& b, const Vec<3>& d) {
+  const Vec<3> n = (b - a).cross(d - a);
+  return n.squaredNorm() > 1e-14 * (b - a).squaredNorm() * (d - a).squaredNorm() && n.dot(c.normal((a + b + d) / 3)) > 0;
+}
+
+/// The face of `energy`'s mesh that is not proper at positions x, or -1.
 inline Index first_bad_face(const DualEnergy& energy, const SurfaceConstraint& c, std::span<const double> x) {
   const auto& mesh = energy.mesh();
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     const auto& t = mesh.face(f);
-    const Vec<3> a = DualEnergy::point(x, t[0]), b = DualEnergy::point(x, t[1]), d = DualEnergy::point(x, t[2]);
-    const Vec<3> n = (b - a).cross(d - a);
-    if (!(n.squaredNorm() > 1e-14 * (b - a).squaredNorm() * (d - a).squaredNorm())) return f;
-    if (!(n.dot(c.normal((a + b + d) / 3)) > 0)) return f;
+    if (!proper_face(c, DualEnergy::point(x, t[0]), DualEnergy::point(x, t[1]), DualEnergy::point(x, t[2]))) return f;
   }
   return -1;
 }
@@ -186,6 +197,9 @@ inline void check_options(const DualMeshOptions& o) {
   if (o.lbfgs_memory < 1) bad("lbfgs_memory must be >= 1, got " + std::to_string(o.lbfgs_memory));
   if (!(o.function_tolerance >= 0) || !(o.gradient_tolerance >= 0)) bad("tolerances must be >= 0");
   if (!(o.corner_angle_degrees >= 0 && o.corner_angle_degrees <= 180)) bad("corner_angle_degrees must be in [0, 180]");
+  if (!(o.max_flip_dihedral_degrees >= 0 && o.max_flip_dihedral_degrees <= 180))
+    bad("max_flip_dihedral_degrees must be in [0, 180]");
+  if (o.flip_rounds < 1) bad("flip_rounds must be >= 1, got " + std::to_string(o.flip_rounds));
 }
 
 /// Positions as 3n numbers, moved to (x - center) / scale.
@@ -309,11 +323,49 @@ inline DualMeshResult optimize_dual_mesh(const SurfaceMesh<>& input, DualTarget 
   return r;
 }
 
+namespace detail {
+
+/// `next` with the counts and times of the rounds before it added, and the
+/// energy at the start of the first round.
+inline DualMeshResult accumulated(DualMeshResult next, const DualMeshResult& before, int round) {
+  if (round == 0) return next;
+  next.initial_energy = before.initial_energy;
+  next.iterations += before.iterations;
+  next.evaluations += before.evaluations;
+  next.restarts += before.restarts;
+  next.seconds += before.seconds;
+  return next;
+}
+
+}  // namespace detail
+
 /// Well-centered mesh (6.5.1): S_b (6.18a) over positions and weights.
+/// With flips (the default), in rounds: flip the non-Delaunay edges between
+/// nearly coplanar faces at the current positions (new faces that would fold
+/// over the input are not made), then L-BFGS from there; a round that flips
+/// nothing ends the rounds. L-BFGS stalls where a cap (an angle near 180°)
+/// is about to fold; the next round's flips remove such caps when their two
+/// faces bend by at most max_flip_dihedral_degrees.
 inline DualMeshResult well_centered_mesh(const SurfaceMesh<>& input, const DualMeshOptions& options = {}) {
   if (!options.flip_non_delaunay_edges) return optimize_dual_mesh(input, DualTarget::barycenter, options);
-  const SurfaceMesh<> flipped = flip_non_delaunay_edges(input);
-  return optimize_dual_mesh(input, DualTarget::barycenter, options, {}, flipped.faces());
+  detail::check_options(options);
+  const SurfaceConstraint surface(input, options.corner_angle_degrees);
+  const FaceTest proper = [&](const Vec<3>& a, const Vec<3>& b, const Vec<3>& c) {
+    return detail::proper_face(surface, a, b, c);
+  };
+  DualMeshResult r;
+  r.positions.assign(input.positions().begin(), input.positions().end());
+  r.faces.assign(input.faces().begin(), input.faces().end());
+  DualMeshOptions o = options;
+  for (int round = 0; round < options.flip_rounds; ++round) {
+    const SurfaceMesh<> flipped =
+        flip_non_delaunay_edges(SurfaceMesh<>(r.positions, r.faces), options.max_flip_dihedral_degrees, proper);
+    const bool changed = !std::equal(r.faces.begin(), r.faces.end(), flipped.faces().begin());
+    if (round > 0 && (!changed || r.iterations >= options.max_iterations)) break;
+    o.max_iterations = options.max_iterations - r.iterations;
+    r = detail::accumulated(optimize_dual_mesh(input, DualTarget::barycenter, o, r.positions, flipped.faces()), r, round);
+  }
+  return r;
 }
 /// Incircle packing (6.5.2): S_i (6.20) over positions and weights.
 inline DualMeshResult incircle_packing(const SurfaceMesh<>& input, const DualMeshOptions& options = {},

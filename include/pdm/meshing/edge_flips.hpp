@@ -9,10 +9,12 @@
 // to cd when the angles at c and d sum to more than π (not Delaunay: cot α +
 // cot β < 0, the circumcentric dual length (5.11) is negative), the two faces
 // bend by at most `max_dihedral_degrees`, cd is not an edge yet, and the new
-// faces keep the old ones' orientation. The flips use SurfaceMesh::flip with
-// the Euclidean length of cd, so the result stays an embedded mesh on the
-// same vertices.
+// faces keep the old ones' orientation (and pass the caller's test, if any:
+// well_centered_mesh rejects new faces that fold over the input surface).
+// The flips use SurfaceMesh::flip with the Euclidean length of cd, so the
+// result stays an embedded mesh on the same vertices.
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <set>
 #include <utility>
@@ -21,6 +23,9 @@
 #include "pdm/surface/surface_mesh.hpp"
 
 namespace pdm::meshing {
+
+/// Whether a new face with corners (a, b, c), in this order, is acceptable.
+using FaceTest = std::function<bool(const Vec<3>& a, const Vec<3>& b, const Vec<3>& c)>;
 
 namespace detail {
 
@@ -31,7 +36,7 @@ inline double angle_at(const Vec<3>& apex, const Vec<3>& a, const Vec<3>& b) {
 
 /// Whether interior edge e of m should and may be flipped (see the header).
 inline bool flip_improves(const SurfaceMesh<>& m, Index e, double cos_max_dihedral,
-                          const std::set<std::pair<Index, Index>>& edges) {
+                          const std::set<std::pair<Index, Index>>& edges, const FaceTest& acceptable) {
   const auto& he = m.edge_halfedges(e);
   if (he[1] < 0) return false;
   const Index a = m.tail(he[0]), b = m.head(he[0]), c = m.opposite_vertex(he[0]), d = m.opposite_vertex(he[1]);
@@ -41,13 +46,15 @@ inline bool flip_improves(const SurfaceMesh<>& m, Index e, double cos_max_dihedr
   if (n0.normalized().dot(n1.normalized()) < cos_max_dihedral) return false;
   if (edges.count(std::minmax(c, d))) return false;
   const Vec<3> m0 = (pa - pc).cross(pd - pc), m1 = (pb - pd).cross(pc - pd);  // new faces (c, a, d), (d, b, c)
-  return m0.dot(n0 + n1) > 0 && m1.dot(n0 + n1) > 0;
+  if (!(m0.dot(n0 + n1) > 0 && m1.dot(n0 + n1) > 0)) return false;
+  return !acceptable || (acceptable(pc, pa, pd) && acceptable(pd, pb, pc));
 }
 
 }  // namespace detail
 
 /// The mesh after the flips described above (at most 10 |E| of them).
-inline SurfaceMesh<> flip_non_delaunay_edges(const SurfaceMesh<>& input, double max_dihedral_degrees = 20) {
+inline SurfaceMesh<> flip_non_delaunay_edges(const SurfaceMesh<>& input, double max_dihedral_degrees = 20,
+                                             const FaceTest& acceptable = {}) {
   SurfaceMesh<> m = input;
   const double cos_max = std::cos(max_dihedral_degrees * std::numbers::pi / 180);
   std::set<std::pair<Index, Index>> edges;
@@ -57,7 +64,7 @@ inline SurfaceMesh<> flip_non_delaunay_edges(const SurfaceMesh<>& input, double 
   for (Index flips = 0; !queue.empty() && flips < 10 * m.num_edges();) {
     const Index e = queue.back();
     queue.pop_back();
-    if (!detail::flip_improves(m, e, cos_max, edges)) continue;
+    if (!detail::flip_improves(m, e, cos_max, edges, acceptable)) continue;
     const auto& he = m.edge_halfedges(e);
     const Index c = m.opposite_vertex(he[0]), d = m.opposite_vertex(he[1]);
     const std::array<Index, 4> around{m.halfedge_edge(SurfaceMesh<>::next(he[0])), m.halfedge_edge(SurfaceMesh<>::prev(he[0])),
