@@ -12,6 +12,8 @@
 //
 // Vector fields are stacked per site: entry i*D + k is component k of v_i.
 // Δ needs only the facets' area and length, so it applies to any Complex;
+// laplacian() builds it from triplets, the capacity solver's Newton systems
+// with detail::assemble_laplacian (the same matrix, into reused storage);
 // D, G, C also use the sites and the facet centroids b_ij.
 //
 // Density: every operator has an overload taking DensityMeasures m
@@ -108,14 +110,41 @@ void apply_dirichlet_square(SparseMatrix<Scalar>& a, std::span<const char> mask)
   a += id;
 }
 
-/// Δ assembled column by column into `l` (it is rebuilt at every Newton step
-/// of the capacity solver, so it avoids the triplet sort and reuses l's
-/// storage: fresh pages of a few hundred MB cost more than the assembly at
-/// 10^6 cells): each facet adds -A/l off the diagonal at (i, j) and (j, i);
-/// the diagonal is minus the column's sum; repeated pairs (periodic images)
-/// are merged, self-facets (i = j) cancel. Cell i is row and column number[i]
-/// (a permutation; empty: i): with a spatial numbering in the order of the
-/// facets, the assembly walks memory nearly in order.
+/// Δ from triplets, as (2.17) reads: each facet of cells i ≠ j with A_ij ≠ 0
+/// adds A_ij/l_ij at (i, i) and (j, j) and -A_ij/l_ij at (i, j) and (j, i)
+/// (repeated pairs, periodic images, sum). The diagonal is stored for every cell.
+template <int D, class Scalar>
+SparseMatrix<Scalar> laplacian_from_triplets(Index n, const FacetView<D, Scalar>& v, std::span<const char> mask) {
+  check_mask(mask, n);
+  std::vector<Eigen::Triplet<Scalar>> t;
+  t.reserve(std::size_t(n) + 4 * v.facets.size());
+  for (Index i = 0; i < n; ++i) t.emplace_back(i, i, Scalar(0));
+  for (std::size_t k = 0; k < v.facets.size(); ++k) {
+    const auto& f = v.facets[k];
+    const Scalar a = v.area(k);
+    if (a == 0 || f.i == f.j) continue;
+    const Scalar w = a / f.length;  // (2.17)
+    t.emplace_back(f.i, f.j, -w);
+    t.emplace_back(f.j, f.i, -w);
+    t.emplace_back(f.i, f.i, w);
+    t.emplace_back(f.j, f.j, w);
+  }
+  SparseMatrix<Scalar> l(n, n);
+  l.setFromTriplets(t.begin(), t.end());
+  apply_dirichlet_square(l, mask);
+  return l;
+}
+
+/// The Laplacian of the Newton systems: laplacian_from_triplets' matrix (up
+/// to the rounding of the diagonal's sum), assembled column by column into `l`
+/// (it is rebuilt at every Newton step of the capacity solver, so it avoids
+/// the triplet sort and reuses l's storage: fresh pages of a few hundred MB
+/// cost more than the assembly at 10^6 cells): each facet adds -A/l off the
+/// diagonal at (i, j) and (j, i); the diagonal is minus the column's sum;
+/// repeated pairs (periodic images) are merged, self-facets (i = j) cancel.
+/// Cell i is row and column number[i] (a permutation; empty: i): with a
+/// spatial numbering in the order of the facets, the assembly walks memory
+/// nearly in order.
 template <int D, class Scalar>
 void assemble_laplacian(SparseMatrix<Scalar>& l, Index n, const FacetView<D, Scalar>& v, std::span<const char> mask,
                         std::span<const Index> number = {}) {
@@ -196,12 +225,6 @@ void assemble_laplacian(SparseMatrix<Scalar>& l, Index n, const FacetView<D, Sca
   outer[n] = out;
   l.resizeNonZeros(Index(out));
   apply_dirichlet_square(l, mask);
-}
-template <int D, class Scalar>
-SparseMatrix<Scalar> assemble_laplacian(Index n, const FacetView<D, Scalar>& v, std::span<const char> mask) {
-  SparseMatrix<Scalar> l;
-  assemble_laplacian(l, n, v, mask);
-  return l;
 }
 
 /// Adds the D x D block (or row) `block` at (row, col*D).
@@ -314,13 +337,13 @@ SparseMatrix<Scalar> gradient_from_divergence(const SparseMatrix<Scalar>& div, I
 /// Staggered Laplacian Δ = 2∇_w V (2.17). Needs only the facets' A_ij and l_ij.
 template <Complex C>
 SparseMatrix<typename C::Scalar> laplacian(const C& c, const OperatorOptions& opt = {}) {
-  return detail::assemble_laplacian(c.size(), detail::facet_view(c), opt.dirichlet);
+  return detail::laplacian_from_triplets(c.size(), detail::facet_view(c), opt.dirichlet);
 }
 /// Density-weighted Laplacian Δ^ρ = 2∇_w V^ρ, Δ^ρ_ij = -A^ρ_ij / l_ij (3.4).
 template <Complex C>
 SparseMatrix<typename C::Scalar> laplacian(const C& c, const DensityMeasures<C::dimension, typename C::Scalar>& m,
                                            const OperatorOptions& opt = {}) {
-  return detail::assemble_laplacian(c.size(), detail::facet_view(c, m, false), opt.dirichlet);
+  return detail::laplacian_from_triplets(c.size(), detail::facet_view(c, m, false), opt.dirichlet);
 }
 
 // ----------------------------------------------------------------- divergence

@@ -27,6 +27,7 @@
 #include "pdm/core/errors.hpp"
 #include "pdm/core/flag_measures.hpp"
 #include "pdm/core/types.hpp"
+#include "pdm/power/planar_flip.hpp"
 
 namespace pdm {
 
@@ -51,10 +52,7 @@ int vertex_position(Index i, const S& s, Index c) {
 template <class S>
 inline std::array<int, 3> counter_clockwise_from(Index i, const S& s, int orientation, Index c) {
   const int r = s[0] == i ? 0 : s[1] == i ? 1 : s[2] == i ? 2 : vertex_position(i, s, c);  // (throws)
-  // (r, r+1, r+2) is an even permutation of (0, 1, 2): counter-clockwise iff orientation > 0
-  const int next = r == 2 ? 0 : r + 1, last = 3 - r - next;
-  if (orientation > 0) return {r, next, last};
-  return {r, last, next};
+  return counter_clockwise_positions(r, orientation);
 }
 }  // namespace detail
 

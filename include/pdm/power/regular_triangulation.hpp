@@ -37,6 +37,7 @@
 
 #include "pdm/core/large_vector.hpp"
 #include "pdm/core/types.hpp"
+#include "pdm/power/planar_flip.hpp"
 #include "pdm/power/power_predicates.hpp"
 
 namespace pdm {
@@ -170,8 +171,8 @@ bool is_embedded(const TriangulationCells<2>& tc, const Points& points) {
   for (std::size_t c = 0; c < tc.cells.size(); ++c)
     for (int p = 0; p < 3; ++p) {
       if (tc.adjacent[c][p] >= 0) continue;
-      const int a = tc.orientation[c] > 0 ? (p + 1) % 3 : (p + 2) % 3, b = 3 - p - a;
-      if (!next.emplace(tc.cells[c][a], tc.cells[c][b]).second) return false;
+      const auto r = counter_clockwise_positions(p, tc.orientation[c]);
+      if (!next.emplace(tc.cells[c][r[1]], tc.cells[c][r[2]]).second) return false;
     }
   if (next.empty()) return false;
   const Index start = next.begin()->first;
@@ -205,8 +206,7 @@ Index locate(const TriangulationCells<2>& tc, const Points& points, const Vec<2>
   Index t = start;
   for (std::size_t steps = 0; t >= 0 && steps <= tc.cells.size(); ++steps) {
     const auto& s = tc.cells[std::size_t(t)];
-    const std::array<int, 3> r = tc.orientation[std::size_t(t)] > 0 ? std::array<int, 3>{0, 1, 2}
-                                                                    : std::array<int, 3>{0, 2, 1};  // counter-clockwise
+    const auto r = counter_clockwise_positions(0, tc.orientation[std::size_t(t)]);
     Index next = t;
     on_edge = false;
     for (int k = 0; k < 3 && next == t; ++k) {
@@ -219,6 +219,268 @@ Index locate(const TriangulationCells<2>& tc, const Points& points, const Vec<2>
   }
   return -1;
 }
+
+/// The state of flip_to_regular: the triangulation being flipped, the stack
+/// of edges to test, and the slots that 3-1 flips emptied. Every step is one
+/// member; the edge test is the planar kernel's (planar_flip.hpp).
+template <class Points, class Weights>
+class RegularFlips {
+ public:
+  RegularFlips(TriangulationCells<2>& tc, const Points& points, const Weights& weights)
+      : tc_(tc), points_(points), weights_(weights), cells_(tc.cells.size()) {
+    stack_.reserve(cells_ * 3 / 2 + 16);
+  }
+
+  /// The edges that are not locally regular, found in parallel (read-only;
+  /// fixed chunks concatenated in order). The flips are those of a stack of
+  /// every edge in the same order: the regular ones would be popped as no-ops,
+  /// since a flip pushes every edge it changes and those are popped first.
+  void push_irregular_edges() {
+    constexpr std::size_t chunk = 4096;
+    std::vector<std::vector<std::pair<Index, int>>> found((cells_ + chunk - 1) / chunk);
+    tbb::parallel_for(std::size_t(0), found.size(), [&](std::size_t b) {
+      for (std::size_t c = b * chunk; c < std::min(cells_, (b + 1) * chunk); ++c)
+        for (int p = 0; p < 3; ++p)
+          if (tc_.adjacent[c][p] > Index(c) && !regular(quad(Index(c), p))) found[b].push_back({Index(c), p});
+    });
+    for (const auto& f : found) stack_.insert(stack_.end(), f.begin(), f.end());
+  }
+
+  /// Flips until the stack is empty. Invariant: every edge neither on the
+  /// stack nor waiting is locally regular (a flip pushes the edges whose
+  /// triangles it changes). False when a waiting edge stays non-regular or
+  /// after more than 64 flips per cell.
+  bool flip_all() {
+    while (!stack_.empty()) {
+      const auto [c, p] = stack_.back();
+      stack_.pop_back();
+      if (tc_.adjacent[std::size_t(c)][p] < 0) continue;  // a hull edge, or a merged cell
+      const Quad q = quad(c, p);
+      const PlanarEdgeTest test = test_planar_edge(weighted(q.x), weighted(q.a), weighted(q.b), weighted(q.y));
+      if (test.regular) continue;
+      if (++flips_ > 64 * cells_) return false;
+      if (test.convex())
+        flip(c, q);
+      else if (!hide_reflex_vertex(c, q, test))
+        waiting_.push_back({c, p});  // a flip next to it may make it convex
+    }
+    // A waiting entry names the edge of cell c opposite position p at the time;
+    // if the cell changed since, a flip pushed (and checked) its edges again.
+    for (const auto& [c, p] : waiting_)
+      if (tc_.adjacent[std::size_t(c)][p] >= 0 && !regular(quad(c, p))) return false;
+    waiting_.clear();
+    return true;
+  }
+
+  /// Every point that is not a vertex, located from a cell of the vertex
+  /// before it (nearby: points come in spatial order), is inserted if it lies
+  /// below the lifted surface. False as flip_to_regular says.
+  bool insert_missing_points() {
+    const Index total = Index(tc_.present.size());
+    for (Index p = 0; p < total; ++p)
+      if (!tc_.present[std::size_t(p)] && !insert_if_below(p)) return false;
+    return true;
+  }
+
+  /// Drops the cells that 3-1 flips merged, keeping the order of the others.
+  void drop_merged_cells() {
+    if (merged_.empty()) return;
+    std::vector<Index> renumber(tc_.cells.size(), -1);
+    std::size_t live = 0;
+    for (std::size_t c = 0; c < tc_.cells.size(); ++c) {
+      if (tc_.cells[c][0] < 0) continue;
+      renumber[c] = Index(live);
+      tc_.cells[live] = tc_.cells[c];
+      tc_.adjacent[live] = tc_.adjacent[c];
+      tc_.orientation[live] = tc_.orientation[c];
+      ++live;
+    }
+    tc_.cells.resize(live);
+    tc_.adjacent.resize(live);
+    tc_.orientation.resize(live);
+    for (auto& adj : tc_.adjacent)
+      for (auto& a : adj)
+        if (a >= 0) a = renumber[std::size_t(a)];
+  }
+
+ private:
+  /// The quadrilateral of the edge of cell c opposite its vertex at position
+  /// p: c = (x, a, b) counter-clockwise, its neighbour d = (y, b, a) across (a, b).
+  struct Quad {
+    Index d, x, a, b, y;
+  };
+
+  PlanarWeightedPoint weighted(Index v) const {
+    return PlanarWeightedPoint(CGAL::Epick::Point_2(points_[v][0], points_[v][1]), weights_[v]);
+  }
+  int position(Index c, Index v) const {
+    const auto& s = tc_.cells[std::size_t(c)];
+    return s[0] == v ? 0 : s[1] == v ? 1 : 2;
+  }
+  Index across(Index c, Index v) const { return tc_.adjacent[std::size_t(c)][position(c, v)]; }
+  bool live(Index c) const { return c >= 0 && tc_.cells[std::size_t(c)][0] >= 0; }  // not merged away
+
+  Quad quad(Index c, int p) const {
+    const Index d = tc_.adjacent[std::size_t(c)][p];
+    const auto rc = counter_clockwise_positions(p, tc_.orientation[std::size_t(c)]);
+    const auto& sc = tc_.cells[std::size_t(c)];
+    int pd = 0;
+    while (tc_.adjacent[std::size_t(d)][pd] != c) ++pd;
+    return Quad{d, sc[rc[0]], sc[rc[1]], sc[rc[2]], tc_.cells[std::size_t(d)][pd]};
+  }
+  bool regular(const Quad& q) const {
+    return outside_power_circle(weighted(q.x), weighted(q.a), weighted(q.b), weighted(q.y));
+  }
+
+  /// Stores counter-clockwise vertices v, with adj[k] across the edge
+  /// opposite v[k], as ascending vertices and their orientation sign.
+  void store(Index c, std::array<Index, 3> v, std::array<Index, 3> adj) {
+    signed char sign = 1;
+    for (int x = 1; x < 3; ++x)
+      for (int y = x; y > 0 && v[y] < v[y - 1]; --y) {
+        std::swap(v[y], v[y - 1]);
+        std::swap(adj[y], adj[y - 1]);
+        sign = static_cast<signed char>(-sign);
+      }
+    tc_.cells[std::size_t(c)] = v;
+    tc_.adjacent[std::size_t(c)] = adj;
+    tc_.orientation[std::size_t(c)] = sign;
+  }
+  /// Cell n (if any) now has `to` where it had `from` as a neighbour.
+  void repoint(Index n, Index from, Index to) {
+    if (n < 0) return;
+    for (auto& a : tc_.adjacent[std::size_t(n)])
+      if (a == from) a = to;
+  }
+  void push_edges(Index c) {
+    for (int p = 0; p < 3; ++p) stack_.push_back({c, p});
+  }
+
+  /// 2-2: c = (x, a, b), d = (y, b, a) become c' = (x, a, y), d' = (x, y, b).
+  void flip(Index c, const Quad& q) {
+    const auto [d, x, a, b, y] = q;
+    const Index n_bx = across(c, a), n_xa = across(c, b), n_ay = across(d, b), n_yb = across(d, a);
+    store(c, {x, a, y}, {n_ay, d, n_xa});
+    store(d, {x, y, b}, {n_yb, n_bx, c});
+    repoint(n_ay, d, c);
+    repoint(n_bx, c, d);
+    stack_.push_back({c, position(c, x)});  // edge (a, y)
+    stack_.push_back({c, position(c, y)});  // edge (x, a)
+    stack_.push_back({d, position(d, x)});  // edge (y, b)
+    stack_.push_back({d, position(d, y)});  // edge (b, x)
+  }
+
+  /// A non-convex quadrilateral whose reflex vertex has exactly three cells,
+  /// c, d and a third e: that vertex lies above the lifted triangle of its
+  /// three neighbours and is hidden (3-1). False if neither a nor b qualifies.
+  bool hide_reflex_vertex(Index c, const Quad& q, const PlanarEdgeTest& test) {
+    const auto [d, x, a, b, y] = q;
+    const Index e_a = across(c, b), e_b = across(c, a);
+    if (test.turn_a == CGAL::RIGHT_TURN && e_a >= 0 && e_a == across(d, b)) {
+      hide(a, c, d, e_a, {y, b, x});
+    } else if (test.turn_b == CGAL::RIGHT_TURN && e_b >= 0 && e_b == across(d, a)) {
+      hide(b, c, d, e_b, {x, a, y});
+    } else {
+      return false;
+    }
+    return true;
+  }
+  /// 3-1: vertex v with exactly the cells c, d, e leaves; c becomes the
+  /// triangle `outer` (counter-clockwise) of its three neighbours.
+  void hide(Index v, Index c, Index d, Index e, const std::array<Index, 3>& outer) {
+    std::array<Index, 3> adj{};
+    for (int k = 0; k < 3; ++k)
+      for (Index old : {c, d, e}) {  // the old cell without outer[k] has the edge opposite it
+        const auto& s = tc_.cells[std::size_t(old)];
+        if (s[0] != outer[k] && s[1] != outer[k] && s[2] != outer[k]) {
+          adj[k] = across(old, v);
+          break;
+        }
+      }
+    for (Index a : adj) repoint(a, d, c), repoint(a, e, c);
+    store(c, outer, adj);
+    for (Index k : {d, e}) {
+      tc_.cells[std::size_t(k)] = {-1, -1, -1};
+      tc_.adjacent[std::size_t(k)] = {-1, -1, -1};
+      merged_.push_back(k);
+    }
+    tc_.present[std::size_t(v)] = 0;
+    push_edges(c);
+  }
+
+  /// Where the walk to point p starts: the cell of a vertex among the 8
+  /// points before it, else the cell found last, else any live cell.
+  Index walk_start(Index p) {
+    if (cell_of_.empty()) {
+      cell_of_.assign(tc_.present.size(), -1);
+      for (std::size_t c = 0; c < tc_.cells.size(); ++c)
+        for (Index v : tc_.cells[c])
+          if (v >= 0) cell_of_[std::size_t(v)] = Index(c);
+    }
+    Index t = live(last_) ? last_ : -1;
+    for (Index q = p - 1; q >= 0 && q >= p - 8; --q)
+      if (tc_.present[std::size_t(q)] && live(cell_of_[std::size_t(q)])) {
+        t = cell_of_[std::size_t(q)];
+        break;
+      }
+    for (std::size_t c = 0; t < 0 && c < tc_.cells.size(); ++c)
+      if (live(Index(c))) t = Index(c);
+    return t;
+  }
+  /// Locates point p and, if it lies strictly inside the power circle of its
+  /// triangle (below the lifted surface), inserts it (1-3) and flips it in.
+  bool insert_if_below(Index p) {
+    bool on_edge = false;
+    const Index t = locate(tc_, points_, Vec<2>(points_[p][0], points_[p][1]), walk_start(p), on_edge);
+    if (t < 0) return false;  // outside the hull
+    last_ = t;
+    const auto r = counter_clockwise_positions(0, tc_.orientation[std::size_t(t)]);
+    const auto& s = tc_.cells[std::size_t(t)];
+    const std::array<Index, 3> v{s[r[0]], s[r[1]], s[r[2]]};
+    if (outside_power_circle(weighted(v[0]), weighted(v[1]), weighted(v[2]), weighted(p))) return true;
+    if (on_edge) return false;  // would need a 2-4 split
+    split(t, r, v, p);
+    tc_.present[std::size_t(p)] = 1;
+    cell_of_[std::size_t(p)] = t;
+    return flip_all();
+  }
+  /// A slot for a new cell: one a 3-1 flip emptied, else a new one.
+  Index new_cell() {
+    if (!merged_.empty()) {
+      const Index c = merged_.back();
+      merged_.pop_back();
+      return c;
+    }
+    tc_.cells.push_back({-1, -1, -1});
+    tc_.adjacent.push_back({-1, -1, -1});
+    tc_.orientation.push_back(1);
+    return Index(tc_.cells.size() - 1);
+  }
+  /// 1-3: t = (a, b, c) counter-clockwise (positions r) becomes (a, b, p),
+  /// (b, c, p), (c, a, p).
+  void split(Index t, const std::array<int, 3>& r, const std::array<Index, 3>& v, Index p) {
+    const auto& adj = tc_.adjacent[std::size_t(t)];
+    const std::array<Index, 3> outside{adj[r[2]], adj[r[0]], adj[r[1]]};  // across (a, b), (b, c), (c, a)
+    std::array<Index, 3> cell{t, -1, -1};
+    for (int k = 1; k < 3; ++k) cell[k] = new_cell();
+    for (int k = 0; k < 3; ++k) {
+      store(cell[k], {v[k], v[(k + 1) % 3], p}, {cell[(k + 1) % 3], cell[(k + 2) % 3], outside[k]});
+      if (k > 0) repoint(outside[k], t, cell[k]);
+      stack_.push_back({cell[k], position(cell[k], p)});
+    }
+  }
+
+  TriangulationCells<2>& tc_;
+  const Points& points_;
+  const Weights& weights_;
+  const std::size_t cells_;                    // cells at the start (the flip budget)
+  std::vector<std::pair<Index, int>> stack_;   // (cell, position of the vertex opposite the edge)
+  std::vector<std::pair<Index, int>> waiting_;  // non-regular edges with a non-convex quadrilateral
+  std::vector<Index> merged_;                  // cells a 3-1 flip emptied (cells[c][0] = -1), reused by 1-3
+  std::size_t flips_ = 0;
+  std::vector<Index> cell_of_;                 // a cell of each vertex (for the walks of insert_missing_points)
+  Index last_ = -1;                            // the cell the last walk found
+};
 
 /// 2D: turns `tc` (every finite cell extracted, with adjacency) into the
 /// regular triangulation of the same points under new weights, by the flip
@@ -239,235 +501,25 @@ Index locate(const TriangulationCells<2>& tc, const Points& points, const Vec<2>
 /// its vertices; with every other point above it, the triangulation is regular.
 /// Returns false, leaving `tc` to be rebuilt, when an edge is left non-regular,
 /// a point to insert lies on an edge, a walk leaves the hull, or after more
-/// than 64 flips per cell. Exact predicates (CGAL's Epick); the first test of
-/// every edge runs in parallel, the flips in sequence, so the result does not
-/// depend on the number of threads. Cells keep their order;
+/// than 64 flips per cell. Exact predicates (the planar kernel, planar_flip.hpp);
+/// the first test of every edge runs in parallel, the flips in sequence, so the
+/// result does not depend on the number of threads. Cells keep their order;
 /// merged ones are dropped at the end. `regular_already`: the triangulation is
 /// regular for these weights; only the points that are not vertices (e.g. new
 /// ones, `present` 0) are checked.
 template <class Points, class Weights>
 bool flip_to_regular(TriangulationCells<2>& tc, const Points& points, const Weights& weights, bool regular_already = false) {
-  using K = CGAL::Epick;
-  const PowerSideOfOrientedPowerCircle2 power_side;  // Epick's, semi-statically filtered
-  const auto orientation = K().orientation_2_object();
-  auto weighted = [&](Index v) {
-    return K::Weighted_point_2(K::Point_2(points[v][0], points[v][1]), weights[v]);
-  };
-  auto bare = [&](Index v) { return K::Point_2(points[v][0], points[v][1]); };
-  auto position = [&](Index c, Index v) {
-    const auto& s = tc.cells[std::size_t(c)];
-    return s[0] == v ? 0 : s[1] == v ? 1 : 2;
-  };
-  // cell c counter-clockwise from its vertex at position p: {p, next, next}
-  // (p, p+1, p+2 mod 3) is an even permutation: it has the cell's orientation
-  auto ccw_from = [&](Index c, int p) {
-    const int a = (p + 1) % 3, b = (p + 2) % 3;
-    return tc.orientation[std::size_t(c)] > 0 ? std::array<int, 3>{p, a, b} : std::array<int, 3>{p, b, a};
-  };
-  // stores counter-clockwise vertices v with adj[k] across the edge opposite v[k]
-  auto store = [&](Index c, std::array<Index, 3> v, std::array<Index, 3> adj) {
-    signed char sign = 1;
-    for (int x = 1; x < 3; ++x)
-      for (int y = x; y > 0 && v[y] < v[y - 1]; --y) {
-        std::swap(v[y], v[y - 1]);
-        std::swap(adj[y], adj[y - 1]);
-        sign = static_cast<signed char>(-sign);
-      }
-    tc.cells[std::size_t(c)] = v;
-    tc.adjacent[std::size_t(c)] = adj;
-    tc.orientation[std::size_t(c)] = sign;
-  };
-  auto repoint = [&](Index n, Index from, Index to) {
-    if (n < 0) return;
-    for (auto& a : tc.adjacent[std::size_t(n)])
-      if (a == from) a = to;
-  };
-  const std::size_t cells = tc.cells.size();
-  std::vector<std::pair<Index, int>> stack;  // (cell, position of the vertex opposite the edge)
-  stack.reserve(cells * 3 / 2 + 16);
-  std::vector<std::pair<Index, int>> waiting;  // non-regular edges with a non-convex quadrilateral
-  std::vector<Index> merged;                   // cells a 3-1 flip emptied (cells[c][0] = -1), reused by 1-3
-  std::size_t flips = 0;
-  // The quadrilateral of the edge of cell c opposite its vertex at position p:
-  // c = (x, a, b) counter-clockwise, its neighbour d = (y, b, a) across (a, b).
-  struct Quad {
-    Index d, x, a, b, y;
-  };
-  auto quad = [&](Index c, int p) {
-    const Index d = tc.adjacent[std::size_t(c)][p];
-    const auto rc = ccw_from(c, p);
-    const auto& sc = tc.cells[std::size_t(c)];
-    int pd = 0;
-    while (tc.adjacent[std::size_t(d)][pd] != c) ++pd;
-    return Quad{d, sc[rc[0]], sc[rc[1]], sc[rc[2]], tc.cells[std::size_t(d)][pd]};
-  };
-  // y not strictly inside the power circle of (x, a, b)
-  auto regular = [&](const Quad& q) {
-    return power_side(weighted(q.x), weighted(q.a), weighted(q.b), weighted(q.y)) != CGAL::ON_POSITIVE_SIDE;
-  };
-  auto push_edges = [&](Index c) {
-    for (int p = 0; p < 3; ++p) stack.push_back({c, p});
-  };
-  // 3-1: vertex v with exactly the cells c, d, e leaves; c becomes the
-  // triangle `outer` (counter-clockwise) of its three neighbours.
-  auto hide = [&](Index v, Index c, Index d, Index e, const std::array<Index, 3>& outer) {
-    std::array<Index, 3> adj{};
-    for (int k = 0; k < 3; ++k)
-      for (Index old : {c, d, e}) {  // the old cell without outer[k] has the edge opposite it
-        const auto& s = tc.cells[std::size_t(old)];
-        if (s[0] != outer[k] && s[1] != outer[k] && s[2] != outer[k]) {
-          adj[k] = tc.adjacent[std::size_t(old)][position(old, v)];
-          break;
-        }
-      }
-    for (Index a : adj) repoint(a, d, c), repoint(a, e, c);
-    store(c, outer, adj);
-    for (Index k : {d, e}) {
-      tc.cells[std::size_t(k)] = {-1, -1, -1};
-      tc.adjacent[std::size_t(k)] = {-1, -1, -1};
-      merged.push_back(k);
-    }
-    tc.present[std::size_t(v)] = 0;
-    push_edges(c);
-  };
-  // Invariant: every edge neither on the stack nor waiting is locally regular
-  // (a flip pushes the edges whose triangles it changes).
-  auto flip_all = [&]() {
-    while (!stack.empty()) {
-      const auto [c, p] = stack.back();
-      stack.pop_back();
-      if (tc.adjacent[std::size_t(c)][p] < 0) continue;  // a hull edge, or a merged cell
-      const Quad q = quad(c, p);
-      if (regular(q)) continue;
-      const auto [d, x, a, b, y] = q;
-      if (++flips > 64 * cells) return false;
-      const auto turn_a = orientation(bare(x), bare(a), bare(y)), turn_b = orientation(bare(x), bare(y), bare(b));
-      if (turn_a != CGAL::LEFT_TURN || turn_b != CGAL::LEFT_TURN) {
-        // Not convex. A reflex vertex with three cells, c, d and e, is hidden.
-        const Index e_a = tc.adjacent[std::size_t(c)][position(c, b)], e_b = tc.adjacent[std::size_t(c)][position(c, a)];
-        if (turn_a == CGAL::RIGHT_TURN && e_a >= 0 && e_a == tc.adjacent[std::size_t(d)][position(d, b)]) {
-          hide(a, c, d, e_a, {y, b, x});
-        } else if (turn_b == CGAL::RIGHT_TURN && e_b >= 0 && e_b == tc.adjacent[std::size_t(d)][position(d, a)]) {
-          hide(b, c, d, e_b, {x, a, y});
-        } else {
-          waiting.push_back({c, p});  // a flip next to it may make it convex
-        }
-        continue;
-      }
-      const Index n_bx = tc.adjacent[std::size_t(c)][position(c, a)], n_xa = tc.adjacent[std::size_t(c)][position(c, b)];
-      const Index n_ay = tc.adjacent[std::size_t(d)][position(d, b)], n_yb = tc.adjacent[std::size_t(d)][position(d, a)];
-      store(c, {x, a, y}, {n_ay, d, n_xa});  // c' = (x, a, y)
-      store(d, {x, y, b}, {n_yb, n_bx, c});  // d' = (x, y, b)
-      repoint(n_ay, d, c);
-      repoint(n_bx, c, d);
-      stack.push_back({c, position(c, x)});  // edge (a, y)
-      stack.push_back({c, position(c, y)});  // edge (x, a)
-      stack.push_back({d, position(d, x)});  // edge (y, b)
-      stack.push_back({d, position(d, y)});  // edge (b, x)
-    }
-    // A waiting entry names the edge of cell c opposite position p at the time;
-    // if the cell changed since, a flip pushed (and checked) its edges again.
-    for (const auto& [c, p] : waiting)
-      if (tc.adjacent[std::size_t(c)][p] >= 0 && !regular(quad(c, p))) return false;
-    waiting.clear();
-    return true;
-  };
-  if (!regular_already) {
-    // The edges that are not locally regular, found in parallel (read-only;
-    // fixed chunks concatenated in order). The flips are those of a stack of
-    // every edge in the same order: the regular ones would be popped as no-ops,
-    // since a flip pushes every edge it changes and those are popped first.
-    constexpr std::size_t chunk = 4096;
-    std::vector<std::vector<std::pair<Index, int>>> found((cells + chunk - 1) / chunk);
-    tbb::parallel_for(std::size_t(0), found.size(), [&](std::size_t b) {
-      for (std::size_t c = b * chunk; c < std::min(cells, (b + 1) * chunk); ++c)
-        for (int p = 0; p < 3; ++p)
-          if (tc.adjacent[c][p] > Index(c) && !regular(quad(Index(c), p))) found[b].push_back({Index(c), p});
-    });
-    for (const auto& f : found) stack.insert(stack.end(), f.begin(), f.end());
-  }
-  if (!flip_all()) return false;
-
-  // The points that are not vertices: located from a cell of the vertex before
-  // them (nearby: points come in spatial order), inserted if below the surface.
-  const Index total = Index(tc.present.size());
-  std::vector<Index> cell_of;
-  Index last = -1;
-  for (Index p = 0; p < total; ++p) {
-    if (tc.present[std::size_t(p)]) continue;
-    if (cell_of.empty()) {
-      cell_of.assign(std::size_t(total), -1);
-      for (std::size_t c = 0; c < tc.cells.size(); ++c)
-        for (Index v : tc.cells[c])
-          if (v >= 0) cell_of[std::size_t(v)] = Index(c);
-    }
-    auto live = [&](Index c) { return c >= 0 && tc.cells[std::size_t(c)][0] >= 0; };  // not merged away since
-    Index t = live(last) ? last : -1;
-    for (Index q = p - 1; q >= 0 && q >= p - 8; --q)
-      if (tc.present[std::size_t(q)] && live(cell_of[std::size_t(q)])) {
-        t = cell_of[std::size_t(q)];
-        break;
-      }
-    for (std::size_t c = 0; t < 0 && c < tc.cells.size(); ++c)
-      if (live(Index(c))) t = Index(c);
-    bool on_edge = false;
-    t = locate(tc, points, Vec<2>(points[p][0], points[p][1]), t, on_edge);
-    if (t < 0) return false;  // outside the hull
-    last = t;
-    const auto r = ccw_from(t, 0);
-    const std::array<Index, 3> v{tc.cells[std::size_t(t)][r[0]], tc.cells[std::size_t(t)][r[1]],
-                                 tc.cells[std::size_t(t)][r[2]]};
-    if (power_side(weighted(v[0]), weighted(v[1]), weighted(v[2]), weighted(p)) != CGAL::ON_POSITIVE_SIDE) continue;
-    if (on_edge) return false;  // would need a 2-4 split
-    // 1-3: (a, b, p), (b, c, p), (c, a, p) for t = (a, b, c).
-    const std::array<Index, 3> across{tc.adjacent[std::size_t(t)][r[2]], tc.adjacent[std::size_t(t)][r[0]],
-                                      tc.adjacent[std::size_t(t)][r[1]]};  // (a, b), (b, c), (c, a)
-    std::array<Index, 3> cell{t, -1, -1};
-    for (int k = 1; k < 3; ++k) {
-      if (merged.empty()) {
-        cell[k] = Index(tc.cells.size());
-        tc.cells.push_back({-1, -1, -1});
-        tc.adjacent.push_back({-1, -1, -1});
-        tc.orientation.push_back(1);
-      } else {
-        cell[k] = merged.back();
-        merged.pop_back();
-      }
-    }
-    for (int k = 0; k < 3; ++k) {
-      store(cell[k], {v[k], v[(k + 1) % 3], p}, {cell[(k + 1) % 3], cell[(k + 2) % 3], across[k]});
-      if (k > 0) repoint(across[k], t, cell[k]);
-      stack.push_back({cell[k], position(cell[k], p)});
-    }
-    tc.present[std::size_t(p)] = 1;
-    cell_of[std::size_t(p)] = t;
-    if (!flip_all()) return false;
-  }
-  if (merged.empty()) return true;
-  // Drop the merged cells, keeping the order of the others.
-  std::vector<Index> renumber(tc.cells.size(), -1);
-  std::size_t live = 0;
-  for (std::size_t c = 0; c < tc.cells.size(); ++c) {
-    if (tc.cells[c][0] < 0) continue;
-    renumber[c] = Index(live);
-    tc.cells[live] = tc.cells[c];
-    tc.adjacent[live] = tc.adjacent[c];
-    tc.orientation[live] = tc.orientation[c];
-    ++live;
-  }
-  tc.cells.resize(live);
-  tc.adjacent.resize(live);
-  tc.orientation.resize(live);
-  for (auto& adj : tc.adjacent)
-    for (auto& a : adj)
-      if (a >= 0) a = renumber[std::size_t(a)];
+  RegularFlips<Points, Weights> flips(tc, points, weights);
+  if (!regular_already) flips.push_irregular_edges();
+  if (!flips.flip_all() || !flips.insert_missing_points()) return false;
+  flips.drop_merged_cells();
   return true;
 }
 }  // namespace detail
 
 /// The regular triangulation of weighted points in R^D, behind a pointer so
-/// that CGAL is instantiated only where the members are (one translation unit
-/// per D with PDM_EXTERN_TEMPLATES; see power/instantiations.hpp).
+/// that CGAL is instantiated only where the members are (pdm/instances.hpp
+/// declares the default instances extern; one translation unit per D defines them).
 template <int D, class Traits = EpickTraits<D>>
 class RegularTriangulation {
  public:

@@ -3,7 +3,8 @@
 // Weighted Delaunay triangulations by edge flips (thesis 5.3, [Gli07]): flip
 // every interior edge whose dual length is negative (A_ij < 0) until none is.
 //
-// Planar meshes (all z equal): exact predicates (CGAL Epick), so the result
+// Planar meshes (all z equal): the planar flip kernel of power/planar_flip.hpp
+// (the one the 2D power diagram's repair uses: filtered, exact), so the result
 // is the regular triangulation of the weighted vertices constrained by the
 // mesh boundary; for a convex boundary it is CGAL's Regular_triangulation_2.
 // An edge ij that is not locally regular and whose quadrilateral is not
@@ -31,6 +32,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "pdm/power/planar_flip.hpp"
 #include "pdm/surface/weighted_triangulation.hpp"
 
 namespace pdm {
@@ -64,12 +66,6 @@ std::vector<K::Weighted_point_2> weighted_points(const Mesh& m, std::span<const 
   for (Index v = 0; v < m.num_vertices(); ++v)
     p.emplace_back(K::Point_2(m.position(v)[0], m.position(v)[1]), w[v]);
   return p;
-}
-
-/// Locally regular: the fourth vertex d is not inside the power circle of (a, b, c).
-inline bool locally_regular(const K::Weighted_point_2& a, const K::Weighted_point_2& b, const K::Weighted_point_2& c,
-                            const K::Weighted_point_2& d) {
-  return K().power_side_of_oriented_power_circle_2_object()(a, b, c, d) != CGAL::ON_POSITIVE_SIDE;
 }
 
 /// Counter-clockwise triangulation of a simple counter-clockwise polygon
@@ -123,7 +119,6 @@ DelaunayReport make_weighted_delaunay_planar(WeightedTriangulation<Traits>& wt, 
     throw invalid_input("make_weighted_delaunay_planar: the mesh is not planar (z is not constant)");
   const std::vector<double> w(wt.weights().begin(), wt.weights().end());
   const auto P = weighted_points(mesh, w);
-  const auto orient = K().orientation_2_object();
   DelaunayReport report;
   std::deque<Index> queue;
   std::vector<char> queued(mesh.num_edges(), 0);
@@ -141,10 +136,10 @@ DelaunayReport make_weighted_delaunay_planar(WeightedTriangulation<Traits>& wt, 
     if (he[0] < 0 || he[1] < 0) continue;  // boundary, or removed with a hidden vertex
     const Index h0 = he[0], h1 = he[1];
     const Index a = mesh.tail(h0), b = mesh.head(h0), c = mesh.opposite_vertex(h0), d = mesh.opposite_vertex(h1);
-    if (locally_regular(P[a], P[b], P[c], P[d])) continue;
-    const bool a_convex = orient(P[c].point(), P[a].point(), P[d].point()) == CGAL::LEFT_TURN;
-    const bool b_convex = orient(P[d].point(), P[b].point(), P[c].point()) == CGAL::LEFT_TURN;
-    if (a_convex && b_convex) {
+    // the counter-clockwise triangles (c, a, b) and (d, b, a)
+    const detail::PlanarEdgeTest test = detail::test_planar_edge(P[c], P[a], P[b], P[d]);
+    if (test.regular) continue;
+    if (test.convex()) {
       const Index outer[4] = {mesh.halfedge_edge(Mesh::next(h0)), mesh.halfedge_edge(Mesh::prev(h0)),
                               mesh.halfedge_edge(Mesh::next(h1)), mesh.halfedge_edge(Mesh::prev(h1))};
       mesh.flip(e, (mesh.position(c) - mesh.position(d)).norm());
@@ -153,7 +148,7 @@ DelaunayReport make_weighted_delaunay_planar(WeightedTriangulation<Traits>& wt, 
       continue;
     }
     // The reflex endpoint is hidden (see the header comment).
-    const Index rh = a_convex ? h1 : h0;
+    const Index rh = test.turn_a == CGAL::LEFT_TURN ? h1 : h0;
     if (mesh.is_boundary_vertex_of(rh)) continue;  // constrained by the boundary: reported below
     const auto star = mesh.halfedges_around(rh);
     std::vector<Index> link;
@@ -172,8 +167,8 @@ DelaunayReport make_weighted_delaunay_planar(WeightedTriangulation<Traits>& wt, 
   for (Index e = 0; e < mesh.num_edges(); ++e) {
     const auto he = mesh.edge_halfedges(e);
     if (he[1] < 0) continue;
-    if (!locally_regular(P2[mesh.tail(he[0])], P2[mesh.head(he[0])], P2[mesh.opposite_vertex(he[0])],
-                         P2[mesh.opposite_vertex(he[1])]))
+    if (!detail::outside_power_circle(P2[mesh.opposite_vertex(he[0])], P2[mesh.tail(he[0])], P2[mesh.head(he[0])],
+                                      P2[mesh.opposite_vertex(he[1])]))
       report.unflippable_edges.push_back(e);
   }
   return report;

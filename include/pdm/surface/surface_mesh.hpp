@@ -6,7 +6,7 @@
 // so intrinsic edge flips keep working once the connectivity is no longer
 // that of an embedded mesh).
 //
-// Why not CGAL::Surface_mesh: the DEC matrices of issue 4 are indexed by the
+// Why not CGAL::Surface_mesh: the DEC matrices (surface/dec.hpp) are indexed by the
 // order of the input (vertices and faces as listed, edges by first appearance
 // in the face list, oriented low -> high), which plain arrays give by
 // construction; the per-face / per-edge loops of the Hodge stars run over
