@@ -10,6 +10,19 @@
 //                    diagrams; not weighted triangulations of curved surfaces).
 //   MutableComplex . set_weights + update (weights change, sites stay).
 //   MovableComplex . set_sites + update (sites move too).
+//
+// Optional hooks, each a concept of its own that generic code asks for with
+// `if constexpr` or `requires` (never by probing a member name):
+//   SpatiallyOrderedComplex  spatial_order() and spatial_rank(): a permutation
+//                    of the cells with spatial locality and its inverse.
+//   TrialUpdatableComplex    update_unless_hidden(): an update that stops
+//                    before measuring when some site lost its cell.
+//   HidingWitness .. first_hiding(dw) and hidden_by(h): certificates that a
+//                    weight step hides a site (damped Newton line searches).
+// A Complex offers each hook whole or not at all: a type that has only part
+// of one (spatial_order() without spatial_rank(), first_hiding() without
+// hidden_by(), ...) is not a Complex, so generic code rejects it at compile
+// time instead of silently taking the path for complexes without the hook.
 #include <concepts>
 #include <cstddef>
 #include <ranges>
@@ -68,6 +81,44 @@ concept PeriodicDomain = Domain<T> && T::is_periodic && requires(const T& d, con
   { d.displacement(x, x) } -> VectorOf<T::dimension, typename T::Scalar>;
 };
 
+namespace detail {
+// The members of each optional hook, checked without the concept it refines
+// (Complex itself requires that they come whole).
+template <class C>
+concept names_spatial_order = requires(const C& c) { c.spatial_order(); };
+template <class C>
+concept names_spatial_rank = requires(const C& c) { c.spatial_rank(); };
+template <class C>
+concept spatial_order_members = requires(const C& c) {
+  { c.spatial_order() } -> std::convertible_to<std::span<const Index>>;
+  { c.spatial_rank() } -> std::convertible_to<std::span<const Index>>;
+};
+
+template <class C>
+concept names_update_unless_hidden = requires(C& c) { c.update_unless_hidden(); };
+template <class C>
+concept trial_update_members = requires(C& c) {
+  { c.update_unless_hidden() } -> std::same_as<bool>;
+};
+
+template <class C>
+concept names_first_hiding = requires(const C& c, std::span<const typename C::Scalar> dw) { c.first_hiding(dw); };
+template <class C>
+concept names_hidden_by = requires { &C::hidden_by; };
+template <class C>
+concept hiding_witness_members = requires(const C& c, std::span<const typename C::Scalar> dw) {
+  { c.first_hiding(dw).step } -> std::convertible_to<typename C::Scalar>;
+  { c.hidden_by(c.first_hiding(dw)) } -> std::same_as<bool>;
+};
+
+/// Each optional hook is offered whole or not at all.
+template <class C>
+concept hooks_whole_or_absent =
+    (!(names_spatial_order<C> || names_spatial_rank<C>) || spatial_order_members<C>) &&
+    (!names_update_unless_hidden<C> || trial_update_members<C>) &&
+    (!(names_first_hiding<C> || names_hidden_by<C>) || hiding_witness_members<C>);
+}  // namespace detail
+
 template <class C>
 concept Complex = requires(const C& c, Index i) {
   { C::dimension } -> std::convertible_to<int>;
@@ -78,7 +129,7 @@ concept Complex = requires(const C& c, Index i) {
   { c.volume(i) } -> std::convertible_to<typename C::Scalar>;
   { c.is_hidden(i) } -> std::same_as<bool>;
   { c.facets() } -> std::convertible_to<std::span<const Facet<C::dimension, typename C::Scalar>>>;
-};
+} && detail::hooks_whole_or_absent<C>;
 
 template <class C>
 concept EmbeddedComplex = Complex<C> && requires(const C& c, Index i) {
@@ -98,6 +149,33 @@ concept MutableComplex = Complex<C> && requires(C& c, std::span<const typename C
 template <class C>
 concept MovableComplex = MutableComplex<C> &&
     requires(C& c, std::span<const Vec<C::dimension, typename C::Scalar>> q) { c.set_sites(q); };
+
+/// A Complex whose cells come with a spatial numbering (concepts/SpatiallyOrderedComplex.md):
+/// spatial_order()[k] is the cell at position k of an order with spatial
+/// locality (neighbours in space are close in it), spatial_rank()[i] the
+/// position of cell i, its inverse. Cell loops follow the order (density
+/// integration, FacetLocator's slots) and solvers number their unknowns by
+/// the rank: both must describe the same permutation.
+template <class C>
+concept SpatiallyOrderedComplex = Complex<C> && detail::spatial_order_members<C>;
+
+/// A MutableComplex with a cheaper update for trials that are rejected as soon
+/// as a site has no cell (concepts/TrialUpdatableComplex.md):
+/// update_unless_hidden() does update() and returns true, or returns false
+/// when some site is hidden, possibly without the measures (then only size,
+/// sites, weights, is_hidden and the setters may be used before the next
+/// update()).
+template <class C>
+concept TrialUpdatableComplex = MutableComplex<C> && detail::trial_update_members<C>;
+
+/// A MutableComplex that certifies hidden sites along a weight step
+/// (concepts/HidingWitness.md): h = first_hiding(dw) is a witness whose
+/// h.step (+∞: none) is the least t found at which weights w + t dw (w the
+/// current ones) hide a site, computed in floating point; after
+/// set_weights(w + t dw) with t > h.step, hidden_by(h) tells exactly whether
+/// the witness holds, i.e. the site is certainly hidden at those weights.
+template <class C>
+concept HidingWitness = MutableComplex<C> && detail::hiding_witness_members<C>;
 
 /// Visit every facet once: f(const Facet&).
 template <Complex C, class F>
