@@ -407,3 +407,35 @@ TEST(DensityWeighted, UniformMeasuresGiveTheSameOperators) {
   pdm::DensityMeasures<2> masses_only = pdm::measure(pd, pdm::Uniform{}, pdm::MeasureParts::mass);
   EXPECT_THROW(pdm::laplacian(pd, masses_only), pdm::invalid_input);
 }
+
+// laplacian() (triplets, 2.17) and the Newton systems' assembler
+// (detail::assemble_laplacian, into reused storage) give the same matrix: the
+// same stored entries, off-diagonal values equal (periodic pairs summed in
+// facet order by both), the diagonal up to the order of its sum; with a
+// Dirichlet mask too. On a tiny complex, the entries by hand.
+TEST(Laplacian, TripletsAndTheNewtonAssemblerAgree) {
+  for (const pdm::AnyDomain<2>& domain : {pdm::AnyDomain<2>(pdm::Box<2>()), pdm::AnyDomain<2>(pdm::PeriodicBox<2>())}) {
+    const pdm::PowerDiagram<2> pd(domain, pdm_test::random_sites<2>(70, 51, 0, 1, 0.01), pdm_test::random_weights(70, 0.002, 52));
+    std::vector<char> mask(70, 0);
+    for (int k = 0; k < 70; k += 11) mask[k] = 1;
+    for (const std::span<const char> m : {std::span<const char>(), std::span<const char>(mask)}) {
+      const Eigen::SparseMatrix<double> t = pdm::laplacian(pd, pdm::OperatorOptions{m});
+      Eigen::SparseMatrix<double> a;
+      pdm::detail::assemble_laplacian(a, pd.size(), pdm::detail::facet_view(pd), m);
+      ASSERT_EQ(t.nonZeros(), a.nonZeros());
+      const Dense dt = Dense(t), da = Dense(a);
+      for (Index i = 0; i < pd.size(); ++i)
+        for (Index j = 0; j < pd.size(); ++j) {
+          if (i != j) ASSERT_EQ(dt(i, j), da(i, j)) << i << ", " << j;
+          else ASSERT_NEAR(dt(i, i), da(i, i), 1e-14 * std::abs(da(i, i)));
+        }
+    }
+  }
+  // Two sites: one facet, the bisector x = 1/2 of the unit square (A = 1, l = 1/2).
+  const pdm::PowerDiagram<2> two(pdm::Box<2>(), pdm::PointList<2>{pdm::Vec<2>(0.25, 0.5), pdm::Vec<2>(0.75, 0.5)});
+  const Dense l = Dense(pdm::laplacian(two));
+  EXPECT_NEAR(l(0, 0), 2, 1e-14);
+  EXPECT_NEAR(l(1, 1), 2, 1e-14);
+  EXPECT_NEAR(l(0, 1), -2, 1e-14);
+  EXPECT_NEAR(l(1, 0), -2, 1e-14);
+}

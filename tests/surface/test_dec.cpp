@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include "pdm/io/mesh_io.hpp"
+#include "pdm/operators/operators.hpp"
 #include "pdm/surface/dec.hpp"
 #include "surface_fixtures.hpp"
 
@@ -206,5 +207,27 @@ TEST(Dec, LaplacianIsPsdWhenDualMetricIsValid) {
     if (which <= 2) {
       EXPECT_GT(negative, 0) << "the test should exercise A_ij < 0";
     }
+  }
+}
+
+// dec::laplacian (filled into the triangulation's cached pattern) is the
+// generic laplacian() of operators.hpp (triplets, 2.17) for the Complex
+// concept: the same stored entries, the same values up to the order in which
+// the diagonal sums (here to the last bits).
+TEST(Dec, LaplacianIsTheGenericLaplacian) {
+  for (const auto& mesh : {grid_mesh(6, 5, 0.25, 21), icosphere(2, 0.2, 22)}) {
+    const double l = min_edge_length(mesh);
+    WT wt(mesh, random_weights(mesh.num_vertices(), 4 * l * l, 23));
+    const Eigen::SparseMatrix<double> L = pdm::dec::laplacian(wt), G = pdm::laplacian(wt);
+    ASSERT_EQ(L.nonZeros(), G.nonZeros());
+    const Dense dl = Dense(L), dg = Dense(G);
+    double off = 0, diag = 0;
+    for (Index i = 0; i < wt.size(); ++i)
+      for (Index j = 0; j < wt.size(); ++j) {
+        double& worst = i == j ? diag : off;
+        worst = std::max(worst, std::abs(dl(i, j) - dg(i, j)));
+      }
+    EXPECT_EQ(off, 0.0);  // one term each
+    EXPECT_LT(diag, 1e-14 * dg.cwiseAbs().maxCoeff());
   }
 }

@@ -7,13 +7,13 @@
 //   cell_polygon(i, poly, labels)    (2D) the cell as a counter-clockwise polygon,
 //                                    into the caller's buffers (cell_polygon(i)
 //                                    returns fresh ones),
-// each piece labelled with the extended index g of the site across it (a real
-// site, or a ghost: a mirror image for ∂Ω, a periodic copy). FacetLocator maps
-// (i, g) back to the facet of c.facets() it lies on. A complex may also offer
-//   spatial_order()                  a permutation of its cells with spatial
-//                                    locality (PowerDiagram: Morton order),
-// which for_each_cell follows so that neighbouring cells are integrated
-// together (their geometry shares cache lines).
+// each piece labelled with what lies across it (LabelledCellPieces,
+// concepts/LabelledCellPieces.md: a real site, ∂Ω, or a periodic copy of a
+// site); FacetLocator maps (i, label) back to the facet of c.facets() it lies
+// on. A SpatiallyOrderedComplex (concepts/SpatiallyOrderedComplex.md;
+// PowerDiagram: Morton order) is integrated in its spatial_order(), so that
+// neighbouring cells are integrated together (their geometry shares cache
+// lines), and FacetLocator's slots are its spatial_rank().
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -29,10 +29,38 @@
 
 namespace pdm {
 
+/// The labels of the pieces of a complex's cells (concepts/LabelledCellPieces.md):
+/// a label g < size() is the real site across the piece; a label g >= size()
+/// names a ghost, g's copy of the real site ghost_origin(g) at
+/// extended_point(g) (a periodic copy), or ∂Ω when ghost_origin(g) < 0 (a
+/// mirror image, as PowerDiagram clips). piece_neighbour(c, g) reads a label.
 template <class C>
-concept SimplicialCells = EmbeddedComplex<C> && requires(const C& c, Index i) {
-  { c.ghost_origin(i) } -> std::convertible_to<Index>;
-  { c.extended_point(i) } -> std::convertible_to<Vec<C::dimension, typename C::Scalar>>;
+concept LabelledCellPieces = Complex<C> && requires(const C& c, Index g) {
+  { c.ghost_origin(g) } -> std::convertible_to<Index>;
+  { c.extended_point(g) } -> VectorOf<C::dimension, typename C::Scalar>;
+};
+
+/// What lies across a cell piece: the real site `site` seen at
+/// c.site(site) + shift, or ∂Ω (site < 0).
+template <int D, class Scalar>
+struct PieceNeighbour {
+  Index site = -1;
+  Vec<D, Scalar> shift = Vec<D, Scalar>::Zero();
+  bool on_boundary() const { return site < 0; }
+};
+
+/// The neighbour across the piece labelled g.
+template <LabelledCellPieces C>
+PieceNeighbour<C::dimension, typename C::Scalar> piece_neighbour(const C& c, Index g) {
+  using Point = Vec<C::dimension, typename C::Scalar>;
+  if (g < c.size()) return {g, Point::Zero()};
+  const Index o = c.ghost_origin(g);
+  if (o < 0) return {};
+  return {o, Point(c.extended_point(g) - c.site(o))};
+}
+
+template <class C>
+concept SimplicialCells = EmbeddedComplex<C> && LabelledCellPieces<C> && requires(const C& c, Index i) {
   c.for_each_cell_simplex(i, [](const Flag<C::dimension, C::dimension, typename C::Scalar>&) {});
 };
 
@@ -43,10 +71,19 @@ concept PolygonalCells = SimplicialCells<C> && (C::dimension == 2) &&
   c.cell_polygon(i, poly, labels);
 };
 
+/// PolygonalCells in a spatial order that also reads each polygon in that
+/// order (concepts/LabelledCellPieces.md): spatial_cell_polygon(k, site, poly,
+/// labels) is cell_polygon(spatial_order()[k], poly, labels) with that cell's
+/// site in `site` (a polygon of fewer than three vertices: no area).
+template <class C>
+concept SpatialPolygonalCells = PolygonalCells<C> && SpatiallyOrderedComplex<C> &&
+    requires(const C& c, Index k, Vec<2, typename C::Scalar>& site, std::vector<Vec<2, typename C::Scalar>>& poly,
+             std::vector<Index>& labels) { c.spatial_cell_polygon(k, site, poly, labels); };
+
 namespace detail {
 struct NoScratch {};
 /// Calls f(i, slot, scratch) for every cell i of c, in parallel (chunks of
-/// `grain` cells), in c.spatial_order() when the complex has one; `slot` is
+/// `grain` cells), in c.spatial_order() for a SpatiallyOrderedComplex; `slot` is
 /// the cell's position in that order (i without one), the key of a
 /// FacetLocator. `scratch` is one Scratch per thread, reused across its cells
 /// (no allocation per cell once warmed up). f must only write what belongs to
@@ -57,7 +94,7 @@ void for_each_cell(const C& c, Index grain, F&& f) {
   tbb::parallel_for(tbb::blocked_range<Index>(0, c.size(), grain), [&](const tbb::blocked_range<Index>& r) {
     Scratch& s = scratch.local();
     for (Index k = r.begin(); k != r.end(); ++k) {
-      if constexpr (requires { c.spatial_order(); })
+      if constexpr (SpatiallyOrderedComplex<C>)
         f(c.spatial_order()[std::size_t(k)], k, s);
       else
         f(k, k, s);
@@ -68,7 +105,7 @@ void for_each_cell(const C& c, Index grain, F&& f) {
 /// Position of cell i in the order for_each_cell visits the cells.
 template <Complex C>
 Index cell_slot(const C& c, Index i) {
-  if constexpr (requires { c.spatial_rank(); })
+  if constexpr (SpatiallyOrderedComplex<C>)
     return c.spatial_rank()[std::size_t(i)];
   else
     return i;
@@ -76,7 +113,7 @@ Index cell_slot(const C& c, Index i) {
 /// The cell at position `slot` of that order.
 template <Complex C>
 Index slot_site(const C& c, Index slot) {
-  if constexpr (requires { c.spatial_order(); })
+  if constexpr (SpatiallyOrderedComplex<C>)
     return c.spatial_order()[std::size_t(slot)];
   else
     return slot;
@@ -132,22 +169,21 @@ class FacetLocator {
     for (std::size_t k = 0; k < f; ++k) owned_[std::size_t(fill[std::size_t(owner_slot(k))]++)] = Index(k);
   }
 
-  /// For extended index g of complex c seen from the cell at `slot`: the
-  /// facet it bounds.
-  template <SimplicialCells C>
+  /// For the piece label g (LabelledCellPieces) of complex c seen from the
+  /// cell at `slot`: the facet it bounds.
+  template <LabelledCellPieces C>
   Hit locate_extended(const C& c, Index slot, Index g) const {
-    if (g < c.size()) return locate(c, slot, g, Point::Zero());
-    const Index o = c.ghost_origin(g);
-    if (o < 0) return {};
-    return locate(c, slot, o, Point(c.extended_point(g) - c.site(o)));
+    const auto across = piece_neighbour(c, g);
+    if (across.on_boundary()) return {};
+    return locate(c, slot, across.site, across.shift);
   }
 
   /// The facet locate_extended finds if this cell owns it, else -1 (what the
   /// measures integrate from each cell). Without periodic copies, a search of
   /// the cell's own facets only.
-  template <SimplicialCells C>
+  template <LabelledCellPieces C>
   Index owned_extended(const C& c, Index slot, Index g) const {
-    if (!shifted_ && g < c.size()) {
+    if (!shifted_ && g < c.size()) {  // a real site (LabelledCellPieces)
       for (Index r = begin_[slot]; r < begin_[slot + 1]; ++r)
         if (facets_[std::size_t(owned(r))].j == g) return owned(r);
       return -1;

@@ -25,6 +25,7 @@
 #include "pdm/density/measures.hpp"
 #include "pdm/density/quadrature.hpp"
 #include "pdm/domain/periodic_box.hpp"
+#include "pdm/domain/visit.hpp"
 
 namespace pdm {
 
@@ -58,15 +59,13 @@ namespace detail {
 /// The periodic box of a complex's domain, if it has one.
 template <class C>
 std::optional<PeriodicBox<C::dimension, typename C::Scalar>> periodic_box_of(const C& c) {
-  if constexpr (requires { c.domain(); }) {
-    return std::visit(
-        [](const auto& d) -> std::optional<PeriodicBox<C::dimension, typename C::Scalar>> {
-          if constexpr (std::decay_t<decltype(d)>::is_periodic)
-            return PeriodicBox<C::dimension, typename C::Scalar>(d.lower(), d.period());
-          else
-            return std::nullopt;
-        },
-        c.domain());
+  if constexpr (ComplexWithDomain<C>) {
+    return visit_domain(c.domain(), [](const auto& d) -> std::optional<PeriodicBox<C::dimension, typename C::Scalar>> {
+      if constexpr (std::decay_t<decltype(d)>::is_periodic)
+        return PeriodicBox<C::dimension, typename C::Scalar>(d.lower(), d.period());
+      else
+        return std::nullopt;
+    });
   } else {
     return std::nullopt;
   }

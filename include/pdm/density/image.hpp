@@ -35,6 +35,7 @@
 #include "pdm/density/cell_geometry.hpp"
 #include "pdm/density/measures.hpp"
 #include "pdm/domain/box.hpp"
+#include "pdm/domain/visit.hpp"
 
 namespace pdm {
 
@@ -335,26 +336,24 @@ class BoundaryIntegrator {
 
 template <class C>
 bool image_domain_check(const C& c, const ImageDensity& image) {
-  if constexpr (requires { c.domain(); }) {
-    return std::visit(
-        [&](const auto& d) {
-          using Dom = std::decay_t<decltype(d)>;
-          if constexpr (requires { d.clip_cell_measures(Vec<2>(), std::vector<Vec<2>>(), std::vector<Index>()); }) {
-            throw invalid_input("measure(ImageDensity): non-convex domains are not supported (clip to a box or a "
-                                "convex polygon)");
-            return false;
-          } else if constexpr (Dom::is_periodic) {
-            const double tol = 1e-9 * (image.upper() - image.lower()).norm();
-            if ((Vec<2>(d.lower()) - image.lower()).norm() > tol || (Vec<2>(d.upper()) - image.upper()).norm() > tol)
-              throw invalid_input("measure(ImageDensity): on a periodic domain the image must cover the periodic box "
-                                  "exactly (image " + to_string(image.lower()) + " - " + to_string(image.upper()) +
-                                  ", box " + to_string(Vec<2>(d.lower())) + " - " + to_string(Vec<2>(d.upper())) + ")");
-            return true;
-          } else {
-            return false;
-          }
-        },
-        c.domain());
+  if constexpr (ComplexWithDomain<C>) {
+    return visit_domain(c.domain(), [&](const auto& d) {
+      using Dom = std::decay_t<decltype(d)>;
+      if constexpr (!Dom::is_convex) {
+        throw invalid_input("measure(ImageDensity): non-convex domains are not supported (clip to a box or a "
+                            "convex polygon)");
+        return false;
+      } else if constexpr (Dom::is_periodic) {
+        const double tol = 1e-9 * (image.upper() - image.lower()).norm();
+        if ((Vec<2>(d.lower()) - image.lower()).norm() > tol || (Vec<2>(d.upper()) - image.upper()).norm() > tol)
+          throw invalid_input("measure(ImageDensity): on a periodic domain the image must cover the periodic box "
+                              "exactly (image " + to_string(image.lower()) + " - " + to_string(image.upper()) +
+                              ", box " + to_string(Vec<2>(d.lower())) + " - " + to_string(Vec<2>(d.upper())) + ")");
+        return true;
+      } else {
+        return false;
+      }
+    });
   } else {
     return false;
   }
@@ -387,7 +386,7 @@ DensityMeasures<2, double> measure(const C& c, const ImageDensity& image, Measur
   detail::for_each_cell<Scratch>(c, 64, [&](Index i, Index slot, Scratch& s) {
     auto& [poly, labels, integrator] = s;
     Point qi;
-    if constexpr (requires { c.spatial_cell_polygon(slot, qi, poly, labels); }) {
+    if constexpr (SpatialPolygonalCells<C>) {
       c.spatial_cell_polygon(slot, qi, poly, labels);  // reads the diagram sequentially
     } else {
       if (c.is_hidden(i)) return;

@@ -12,6 +12,7 @@ class Box {
  public:
   static constexpr int dimension = D;
   static constexpr bool is_periodic = false;
+  static constexpr bool is_convex = true;  ///< cells are clipped by halfspaces() (or wrapped) alone
   using Scalar = Scalar_;
   using Point = Vec<D, Scalar>;
 

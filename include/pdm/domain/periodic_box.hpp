@@ -10,6 +10,7 @@ class PeriodicBox {
  public:
   static constexpr int dimension = D;
   static constexpr bool is_periodic = true;
+  static constexpr bool is_convex = true;  ///< cells are clipped by halfspaces() (or wrapped) alone
   using Scalar = Scalar_;
   using Point = Vec<D, Scalar>;
 

@@ -88,6 +88,7 @@ class Polygon2 {
  public:
   static constexpr int dimension = 2;
   static constexpr bool is_periodic = false;
+  static constexpr bool is_convex = false;  ///< cells are finished by clip_cell_measures
   using Scalar = double;
   using Point = Vec<2>;
   using Ring = std::vector<Point>;

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "pdm/domain/halfspace.hpp"
+#include "pdm/domain/visit.hpp"
 #include "pdm/solvers/capacity.hpp"
 #include "pdm/solvers/energy.hpp"
 
@@ -92,23 +93,21 @@ namespace detail {
 /// bounded domain (or touches its boundary).
 template <class C, class Points>
 bool place_sites(const C& c, Points& q) {
-  if constexpr (requires { c.domain(); }) {
-    return std::visit(
-        [&](const auto& d) {
-          using Dom = std::decay_t<decltype(d)>;
-          if constexpr (Dom::is_periodic) {
-            for (auto& p : q) {
-              if (!is_finite(p)) return false;
-              p = d.wrap(p);
-            }
-          } else {
-            const auto planes = d.halfspaces();
-            for (const auto& p : q)
-              if (site_placement(d, planes, p) != SitePlacement::inside) return false;
-          }
-          return true;
-        },
-        c.domain());
+  if constexpr (ComplexWithDomain<C>) {
+    return visit_domain(c.domain(), [&](const auto& d) {
+      using Dom = std::decay_t<decltype(d)>;
+      if constexpr (Dom::is_periodic) {
+        for (auto& p : q) {
+          if (!is_finite(p)) return false;
+          p = d.wrap(p);
+        }
+      } else {
+        const auto planes = d.halfspaces();
+        for (const auto& p : q)
+          if (site_placement(d, planes, p) != SitePlacement::inside) return false;
+      }
+      return true;
+    });
   } else {
     for (const auto& p : q)
       if (!is_finite(p)) return false;
