@@ -115,7 +115,10 @@ void expect_same_measures(const pdm::DensityMeasures<2, double>& a, const pdm::D
   ASSERT_EQ(a.facet_mass.size(), b.facet_mass.size());
   for (std::size_t i = 0; i < a.mass.size(); ++i) {
     EXPECT_EQ(a.mass[i], b.mass[i]) << "cell " << i;
-    EXPECT_EQ(a.centroid[i], b.centroid[i]) << "cell " << i;
+    if (b.mass[i] > 0)
+      EXPECT_EQ(a.centroid[i], b.centroid[i]) << "cell " << i;
+    else  // a hidden site: no centroid (NaN) in both
+      EXPECT_EQ(std::isnan(a.centroid[i][0]), std::isnan(b.centroid[i][0])) << "cell " << i;
   }
   for (std::size_t k = 0; k < a.facet_mass.size(); ++k) EXPECT_EQ(a.facet_mass[k], b.facet_mass[k]) << "facet " << k;
 }
