@@ -62,10 +62,14 @@ if(PDM_SANITIZE)
   target_link_options(pdm_warnings INTERFACE -fsanitize=${PDM_SANITIZE})
 endif()
 
-# pdm_instances: the templates of include/pdm/instances.hpp compiled once per D
-# (2..5) for pdm's own tests, tools and benchmarks, whose translation units
-# include that header. Not installed: users may copy the pattern.
-if(PDM_BUILD_TESTS OR PDM_BUILD_EXAMPLES OR PDM_BUILD_BENCHMARKS)
+# pdm_instances (pdm::instances): the templates of include/pdm/instances.hpp
+# compiled once per D (2..5): PowerDiagram<D>, RegularTriangulation<D> and
+# the solvers the tools use, for the default traits. pdm's own tests, tools
+# and benchmarks link it; it is installed, so that a user's project links it
+# too and includes pdm/pdm.hpp without parsing CGAL (PDM_INSTANCES_LINKED
+# selects the declarations of pdm/instances/power_diagram.hpp).
+option(PDM_BUILD_INSTANCES "Build and install the compiled instances (pdm::instances)" ON)
+if(PDM_BUILD_INSTANCES OR PDM_BUILD_TESTS OR PDM_BUILD_EXAMPLES OR PDM_BUILD_BENCHMARKS)
   add_library(pdm_instances STATIC)
   foreach(dim 2 3 4 5)
     add_library(pdm_instances_${dim} OBJECT examples/instances/instances.cpp)
@@ -73,8 +77,11 @@ if(PDM_BUILD_TESTS OR PDM_BUILD_EXAMPLES OR PDM_BUILD_BENCHMARKS)
     target_compile_definitions(pdm_instances_${dim} PRIVATE PDM_DIMENSION=${dim})
     target_sources(pdm_instances PRIVATE $<TARGET_OBJECTS:pdm_instances_${dim}>)
   endforeach()
-  target_link_libraries(pdm_instances PUBLIC pdm pdm_warnings)
+  target_link_libraries(pdm_instances PUBLIC pdm)
+  target_compile_definitions(pdm_instances INTERFACE $<INSTALL_INTERFACE:PDM_INSTANCES_LINKED>)
+  set_target_properties(pdm_instances PROPERTIES EXPORT_NAME instances)
   add_library(pdm::instances ALIAS pdm_instances)
+  install(TARGETS pdm_instances EXPORT pdmTargets)
 endif()
 
 install(TARGETS pdm pdm_metric pdm_masonry EXPORT pdmTargets)

@@ -1,7 +1,7 @@
 // Compiles the instances declared in pdm/instances.hpp for one dimension,
 // PDM_DIMENSION (2..5, set by CMake), so that the other translation units of
-// pdm's tests, tools and benchmarks do not. A project with many translation
-// units can copy this pattern to cut its build time.
+// pdm's tests, tools and benchmarks do not. CMake builds the four into the
+// library pdm::instances, installed with pdm for users' projects.
 #define PDM_INSTANTIATING
 #include "pdm/instances.hpp"
 

@@ -9,8 +9,11 @@
 //     #include "pdm/instances.hpp"
 //     PDM_INSTANCES(, 2)                 // definitions for D = 2
 //
-// pdm's tests, tools and benchmarks link `pdm_instances`
-// (examples/instances/instances.cpp). Header-only use needs none of this.
+// The library pdm::instances (examples/instances/instances.cpp, installed
+// with pdm) holds these definitions; pdm's tests, tools and benchmarks link
+// it. A translation unit that only needs PowerDiagram<D> includes the lighter
+// pdm/instances/power_diagram.hpp (no CGAL) instead. Header-only use needs
+// none of this.
 #include <span>
 
 #include "pdm/density/image.hpp"

@@ -14,10 +14,12 @@ run(${CMAKE_COMMAND} --install ${WORK}/pdm-build)
 run(${CMAKE_COMMAND} -S ${PDM_SOURCE}/tests/consumer/project -B ${WORK}/app-build -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${WORK}/app-build)
-run(${WORK}/app-build/app)
-if(NOT last_output MATCHES "total volume 1")
-  message(FATAL_ERROR "consumer printed: ${last_output}")
-endif()
+foreach(app app app_instances)
+  run(${WORK}/app-build/${app})
+  if(NOT last_output MATCHES "total volume 1")
+    message(FATAL_ERROR "${app} printed: ${last_output}")
+  endif()
+endforeach()
 # An example folder, copied as a user would, builds on its own against the install.
 file(COPY ${PDM_SOURCE}/examples/your_own_complex DESTINATION ${WORK})
 run(${CMAKE_COMMAND} -S ${WORK}/your_own_complex -B ${WORK}/example-build -G ${GENERATOR}

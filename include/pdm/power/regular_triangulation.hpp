@@ -38,15 +38,9 @@
 #include "pdm/core/large_vector.hpp"
 #include "pdm/core/types.hpp"
 #include "pdm/power/power_predicates.hpp"
+#include "pdm/power/traits.hpp"
 
 namespace pdm {
-
-/// Default traits: CGAL's Epick kernel (exact predicates, double constructions).
-template <int D>
-struct EpickTraits {
-  using Scalar = double;
-  using Kernel = std::conditional_t<(D <= 3), CGAL::Epick, CGAL::Epick_d<CGAL::Dimension_tag<D>>>;
-};
 
 template <int D>
 using Simplex = std::array<Index, D + 1>;
