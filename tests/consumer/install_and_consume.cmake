@@ -7,10 +7,8 @@ function(run)
   endif()
   set(last_output "${out}" PARENT_SCOPE)
 endfunction()
-run(${CMAKE_COMMAND} -S ${PDM_SOURCE} -B ${WORK}/pdm-build -G ${GENERATOR}
-    -DPDM_BUILD_TESTS=OFF -DPDM_BUILD_BENCHMARKS=OFF -DPDM_BUILD_EXAMPLES=OFF
-    -DCMAKE_INSTALL_PREFIX=${WORK}/prefix)
-run(${CMAKE_COMMAND} --install ${WORK}/pdm-build)
+# As the README says: install the build tree (its compiled pdm_instances included).
+run(${CMAKE_COMMAND} --install ${PDM_BINARY} --prefix ${WORK}/prefix)
 run(${CMAKE_COMMAND} -S ${PDM_SOURCE}/tests/consumer/project -B ${WORK}/app-build -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${WORK}/app-build)

@@ -17,6 +17,7 @@
 
 #include "pdm/core/flag_measures.hpp"
 #include "pdm/domain/any_domain.hpp"
+#include "pdm/domain/visit.hpp"
 #include "pdm/power/cell_assembly.hpp"
 #include "pdm/power/detail/extended_triangulation.hpp"
 #include "pdm/power/detail/ghost_clipping.hpp"
@@ -185,7 +186,7 @@ bool PowerDiagram<D, Traits>::update_unless_hidden() {
   triangulate();
   const Index n = size();
   bool polygon = false;
-  if constexpr (D == 2) polygon = std::holds_alternative<Polygon2>(state_->domain);
+  polygon = !is_convex(state_->domain);
   const auto& present = state_->triangulation.cells.present;
   const bool hidden = std::find(present.begin(), present.begin() + n, 0) != present.begin() + n;
   if (!hidden || polygon) {
@@ -370,7 +371,7 @@ void PowerDiagram<D, Traits>::spatial_cell_polygon(Index k, Point& site, std::ve
   labels.clear();
   if (k < 0 || k >= size()) return;
   site = ghosts_.points[k];
-  if (std::holds_alternative<Polygon2>(state_->domain) && measures_.hidden[order_[k]]) return;  // outside a non-convex Ω
+  if (!is_convex(state_->domain) && measures_.hidden[order_[k]]) return;  // outside a non-convex Ω
   rank_polygon(k, poly, labels);
 }
 
