@@ -114,6 +114,23 @@ struct Movable2 : Mutable2 {
   void set_sites(std::span<const Vec<2>>) {}
 };
 
+// optional hooks
+struct Ordered2 : Mutable2 {
+  std::vector<Index> order_ = {1, 0};  // also its own inverse
+  std::span<const Index> spatial_order() const { return order_; }
+  std::span<const Index> spatial_rank() const { return order_; }
+};
+struct Trial2 : Mutable2 {
+  bool update_unless_hidden() { return true; }
+};
+struct Witness2 : Mutable2 {
+  struct Witness {
+    double step = 1;
+  };
+  Witness first_hiding(std::span<const double>) const { return {}; }
+  bool hidden_by(const Witness&) const { return false; }
+};
+
 // near misses
 struct ComplexNoWeight {
   static constexpr int dimension = 2;
@@ -160,6 +177,57 @@ struct MovableNotMutable : Complex2 {  // set_sites alone does not make a Movabl
   void update() {}
 };
 
+
+// near misses of the hooks: part of a hook makes a type no Complex at all
+struct OrderWithoutRank : Mutable2 {
+  std::vector<Index> order_ = {1, 0};
+  std::span<const Index> spatial_order() const { return order_; }
+};
+struct RankWithoutOrder : Mutable2 {
+  std::vector<Index> rank_ = {1, 0};
+  std::span<const Index> spatial_rank() const { return rank_; }
+};
+struct OrderOfDoubles : Mutable2 {
+  std::vector<double> order_ = {1, 0};
+  std::vector<Index> rank_ = {1, 0};
+  const std::vector<double>& spatial_order() const { return order_; }
+  std::span<const Index> spatial_rank() const { return rank_; }
+};
+struct TrialReturnsInt : Mutable2 {
+  int update_unless_hidden() { return 1; }
+};
+struct TrialWithoutMutation : Complex2 {  // a Complex, but nothing to update
+  bool update_unless_hidden() { return true; }
+};
+struct WitnessWithoutHiddenBy : Mutable2 {
+  struct Witness {
+    double step = 1;
+  };
+  Witness first_hiding(std::span<const double>) const { return {}; }
+};
+struct HiddenByWithoutWitness : Mutable2 {
+  bool hidden_by(int) const { return false; }
+};
+struct WitnessWithoutStep : Mutable2 {
+  struct Witness {};
+  Witness first_hiding(std::span<const double>) const { return {}; }
+  bool hidden_by(const Witness&) const { return false; }
+};
+struct HiddenByOtherWitness : Mutable2 {
+  struct Witness {
+    double step = 1;
+  };
+  Witness first_hiding(std::span<const double>) const { return {}; }
+  bool hidden_by(int) const { return false; }
+};
+struct WitnessWithoutMutation : Complex2 {
+  struct Witness {
+    double step = 1;
+  };
+  Witness first_hiding(std::span<const double>) const { return {}; }
+  bool hidden_by(const Witness&) const { return false; }
+};
+
 }  // namespace archetype
 
 using namespace archetype;
@@ -172,6 +240,9 @@ static_assert(pdm::Complex<Complex2>);
 static_assert(pdm::EmbeddedComplex<Embedded2>);
 static_assert(pdm::MutableComplex<Mutable2>);
 static_assert(pdm::MovableComplex<Movable2>);
+static_assert(pdm::SpatiallyOrderedComplex<Ordered2>);
+static_assert(pdm::TrialUpdatableComplex<Trial2>);
+static_assert(pdm::HidingWitness<Witness2>);
 
 // ---- near misses do not
 static_assert(!pdm::Domain<DomainNoContains>);
@@ -204,6 +275,19 @@ static_assert(!pdm::MovableComplex<Mutable2>);
 static_assert(!pdm::MovableComplex<MovableWrongSiteDimension>);
 static_assert(!pdm::MovableComplex<MovableNotMutable>);
 
+static_assert(!pdm::SpatiallyOrderedComplex<Mutable2> && !pdm::TrialUpdatableComplex<Mutable2> &&
+              !pdm::HidingWitness<Mutable2>);  // hooks are optional
+static_assert(!pdm::Complex<OrderWithoutRank> && !pdm::SpatiallyOrderedComplex<OrderWithoutRank>);
+static_assert(!pdm::Complex<RankWithoutOrder> && !pdm::SpatiallyOrderedComplex<RankWithoutOrder>);
+static_assert(!pdm::Complex<OrderOfDoubles> && !pdm::SpatiallyOrderedComplex<OrderOfDoubles>);
+static_assert(!pdm::Complex<TrialReturnsInt> && !pdm::TrialUpdatableComplex<TrialReturnsInt>);
+static_assert(pdm::Complex<TrialWithoutMutation> && !pdm::TrialUpdatableComplex<TrialWithoutMutation>);
+static_assert(!pdm::Complex<WitnessWithoutHiddenBy> && !pdm::HidingWitness<WitnessWithoutHiddenBy>);
+static_assert(!pdm::Complex<HiddenByWithoutWitness> && !pdm::HidingWitness<HiddenByWithoutWitness>);
+static_assert(!pdm::Complex<WitnessWithoutStep> && !pdm::HidingWitness<WitnessWithoutStep>);
+static_assert(!pdm::Complex<HiddenByOtherWitness> && !pdm::HidingWitness<HiddenByOtherWitness>);
+static_assert(pdm::Complex<WitnessWithoutMutation> && !pdm::HidingWitness<WitnessWithoutMutation>);
+
 // ---- the models of pdm
 static_assert(pdm::BoundedDomain<pdm::Box<2>> && pdm::BoundedDomain<pdm::Box<3>> && pdm::BoundedDomain<pdm::Box<4>> &&
               pdm::BoundedDomain<pdm::Box<5>>);
@@ -222,6 +306,13 @@ static_assert(pdm::PolygonalCells<pdm::PowerDiagram<2>> && pdm::SimplicialCells<
               !pdm::PolygonalCells<pdm::PowerDiagram<3>> && pdm::SimplicialCells<pdm::PowerDiagram<5>>);
 // A weighted triangulation of a surface: weights change, its dual cells are not flat.
 static_assert(pdm::MutableComplex<pdm::WeightedTriangulation<>> && !pdm::EmbeddedComplex<pdm::WeightedTriangulation<>>);
+// The optional hooks of power diagrams (the hiding witness exists in 2D).
+static_assert(pdm::SpatiallyOrderedComplex<pdm::PowerDiagram<2>> && pdm::SpatiallyOrderedComplex<pdm::PowerDiagram<3>>);
+static_assert(pdm::TrialUpdatableComplex<pdm::PowerDiagram<2>> && pdm::TrialUpdatableComplex<pdm::PowerDiagram<3>>);
+static_assert(pdm::HidingWitness<pdm::PowerDiagram<2>> && !pdm::HidingWitness<pdm::PowerDiagram<3>>);
+static_assert(!pdm::SpatiallyOrderedComplex<pdm::WeightedTriangulation<>> &&
+              !pdm::TrialUpdatableComplex<pdm::WeightedTriangulation<>> &&
+              !pdm::HidingWitness<pdm::WeightedTriangulation<>>);
 
 // ---- generic code runs on the archetypes
 namespace {
