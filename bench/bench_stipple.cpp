@@ -61,13 +61,13 @@ template <int D>
 void report(benchmark::State& state, const pdm::BlueNoiseResult<D>& r) {
   state.counters["rounds"] = r.rounds;
   state.counters["steps"] = r.position_steps;
-  state.counters["newton"] = r.capacity_iterations;
+  state.counters["newton"] = r.capacity.iterations;
   state.counters["err"] = r.max_relative_error;
-  state.counters["factor"] = r.factorizations;
-  state.counters["cg"] = r.cg_iterations;
-  state.counters["restarts"] = r.capacity_restarts;
-  state.counters["hidden_trials"] = r.capacity_trials_with_hidden_sites;
-  state.counters["skipped_trials"] = r.capacity_trials_skipped;
+  state.counters["factor"] = r.capacity.factorizations;
+  state.counters["cg"] = r.capacity.cg_iterations;
+  state.counters["restarts"] = r.capacity.zero_weight_restarts;
+  state.counters["hidden_trials"] = r.capacity.trials_with_hidden_sites;
+  state.counters["skipped_trials"] = r.capacity.trials_skipped;
   state.counters["shortened"] = r.shortened_moves;
   state.counters["cap_s"] = r.seconds_capacity;
   state.counters["update_s"] = r.timings.update;

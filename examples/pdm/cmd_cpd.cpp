@@ -42,7 +42,7 @@ void optimise_and_write(const CpdArgs& a, const SiteTable& table, const pdm::Any
   std::cerr << "cpd (" << a.method << (opt.enforce_capacities ? ", equal capacities" : "") << "): " << r.iterations
             << " steps, normalised gradient " << format_number_short(r.gradient_history.back()) << ", F "
             << format_number(r.energy_history.back());
-  if (opt.enforce_capacities) std::cerr << ", " << r.capacity_iterations << " capacity Newton iterations";
+  if (opt.enforce_capacities) std::cerr << ", " << r.capacity.iterations << " capacity Newton iterations";
   std::cerr << " (" << r.message << "), " << format_number_short(r.seconds_total) << " s\n";
   if (!r.converged) throw user_error("cpd did not converge: " + r.message);
   write_sites_weights_volumes(a.output, pd, pdm::measure(pd, rho, pdm::MeasureParts::mass));

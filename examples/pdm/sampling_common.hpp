@@ -23,7 +23,7 @@ inline std::function<void(const pdm::BlueNoiseProgress&)> progress_printer(bool 
 template <int D>
 void print_summary(std::size_t n, const pdm::BlueNoiseResult<D>& r) {
   std::cerr << "pdm: n " << n << ", rounds " << r.rounds << ", position steps " << r.position_steps
-            << ", capacity Newton steps " << r.capacity_iterations << ", max relative capacity error "
+            << ", capacity Newton steps " << r.capacity.iterations << ", max relative capacity error "
             << format_number_short(r.max_relative_error) << ", time " << format_number_short(r.seconds) << " s\n";
 }
 

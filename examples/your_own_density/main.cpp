@@ -52,7 +52,7 @@ int main(int argc, char** argv) try {
   const double ratio = (outside / n_out) / (inside / n_in);
   std::printf("centroidal: %s after %d Lloyd steps (%d Newton steps); max mass error %.1e; "
               "mean cell area outside the bump / inside = %.1f\n",
-              result.converged ? "converged" : "NOT converged", result.iterations, result.capacity_iterations, worst,
+              result.converged ? "converged" : "NOT converged", result.iterations, result.capacity.iterations, worst,
               ratio);
 
   std::ofstream out(svg);

@@ -134,13 +134,17 @@ TEST(Capacity, OneToTenAndOneToHundredTargets) {
   }
 }
 
-/// A power diagram whose line searches cannot skip a trial: without
-/// first_hiding, solve_capacities builds every one.
+/// A power diagram whose line searches cannot skip a trial: without the
+/// HidingWitness hook, solve_capacities builds every one. (Both members go:
+/// a type with only one of them is not a Complex.)
 struct DiagramBuildingEveryTrial : pdm::PowerDiagram<2> {
   using pdm::PowerDiagram<2>::PowerDiagram;
   template <class... A>
   void first_hiding(A&&...) const = delete;
+  template <class... A>
+  void hidden_by(A&&...) const = delete;
 };
+static_assert(pdm::MutableComplex<DiagramBuildingEveryTrial> && !pdm::HidingWitness<DiagramBuildingEveryTrial>);
 
 // The trials skipped unbuilt (PowerDiagram::first_hiding) are trials that
 // would have hidden a site: the same steps, the same weights, and each

@@ -137,7 +137,7 @@ TEST(Centroidal, AlternatingWithCapacitiesGivesCapacityConstrainedCentroidalDiag
     opt.weights_follow_sites = follow;
     const auto r = pdm::centroidal(pd, image, opt);
     EXPECT_TRUE(r.converged) << r.message;
-    EXPECT_GT(r.capacity_iterations, 0);
+    EXPECT_GT(r.capacity.iterations, 0);
     // The timings cover the capacity solves and the position steps, within the total.
     const auto& t = r.timings;
     EXPECT_GT(t.update, 0);
@@ -177,10 +177,10 @@ TEST(Centroidal, MovesThatHideSitesAreShortened) {
     ASSERT_TRUE(r.converged) << r.message;
     if (shorten == 0) {
       EXPECT_EQ(r.shortened_moves, 0);
-      EXPECT_GE(r.capacity_restarts, 1) << "the case must have a move that hides sites";
+      EXPECT_GE(r.capacity.zero_weight_restarts, 1) << "the case must have a move that hides sites";
     } else {
       EXPECT_GE(r.shortened_moves, 1);
-      EXPECT_EQ(r.capacity_restarts, 0);
+      EXPECT_EQ(r.capacity.zero_weight_restarts, 0);
     }
     const auto m = pdm::measure(pd, image);
     const double target = image.total_mass() / n;
@@ -196,7 +196,7 @@ TEST(Centroidal, CarriesTheCapacityStateInAndOut) {
   pdm::CapacityState<2> state;
   const auto r = pdm::centroidal(pd, image, opt, state);
   ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_GE(r.factorizations, 1);
+  EXPECT_GE(r.capacity.factorizations, 1);
   // On return the state holds the measures of the final diagram, bit for bit.
   const auto fresh = pdm::measure(pd, image, pdm::MeasureParts::standard);
   ASSERT_EQ(state.measures.size(), fresh.size());

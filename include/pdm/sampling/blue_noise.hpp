@@ -70,12 +70,7 @@ struct BlueNoiseResult {
   std::vector<double> weights;
   int rounds = 0;
   int position_steps = 0;
-  int capacity_iterations = 0;
-  int factorizations = 0;          ///< Cholesky factorizations of the capacity solves
-  int cg_iterations = 0;           ///< their conjugate-gradient iterations
-  int capacity_restarts = 0;       ///< capacity solves sent back to zero weights by a cell left empty by a move
-  int capacity_trials_with_hidden_sites = 0;  ///< their line-search trials rejected unmeasured (a site lost its cell)
-  int capacity_trials_skipped = 0;  ///< their line-search trials rejected without an update (a site certainly hidden)
+  SolverCounts capacity;           ///< every capacity solve (in centroidal and on its own), summed
   int shortened_moves = 0;         ///< moves of the sites halved because they hid a few sites
   double seconds_capacity = 0;     ///< time in capacity solves (the rest: position steps, regularity)
   SolverTimings timings;           ///< where the solves' time went (capacity solves and position steps)
@@ -86,7 +81,9 @@ struct BlueNoiseResult {
   std::string message;
 };
 
-/// Runs Algorithm 1 from the sites of `pd` (Algorithm 1 line 3 onwards).
+/// Runs Algorithm 1 from the sites of `pd` (Algorithm 1 line 3 onwards). For
+/// power diagrams: the jitter and the relocation of aliased points use the
+/// diagram's domain and sites.
 template <int D, class Traits, class Rho>
 BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, const BlueNoiseOptions& o = {}) {
   using clock = std::chrono::steady_clock;
@@ -126,19 +123,15 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   // the final solve.
   CapacityState<D, double> capacity;
   auto count = [&](const CapacityResult& r) {
-    detail::add_capacity_counts(result, r);
+    result.capacity += r;
+    result.timings += r.timings;
     result.seconds_capacity += r.seconds_total;
   };
   for (int round = 0;; ++round) {
     const auto cr = centroidal(pd, density, co, capacity);
     result.rounds = round + 1;
     result.position_steps += cr.iterations;
-    result.capacity_iterations += cr.capacity_iterations;
-    result.factorizations += cr.factorizations;
-    result.cg_iterations += cr.cg_iterations;
-    result.capacity_restarts += cr.capacity_restarts;
-    result.capacity_trials_with_hidden_sites += cr.capacity_trials_with_hidden_sites;
-    result.capacity_trials_skipped += cr.capacity_trials_skipped;
+    result.capacity += cr.capacity;
     result.shortened_moves += cr.shortened_moves;
     result.seconds_capacity += cr.seconds_capacity;
     result.timings += cr.timings;

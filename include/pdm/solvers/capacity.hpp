@@ -28,12 +28,20 @@
 // ρ + ε ρ̄ (ρ̄ = mean density, ε = 1, 0.1, ...) and returns to ρ as soon as
 // every cell has mass, which also rescues a line search that stalls on a
 // density with disconnected support.
+//
+// The steps (detail::CapacitySolver):
+//   newton_stage      damped Newton on ρ (or ρ + ερ̄) until the tolerance
+//   newton_direction  the system (2.22), gauge fixed, solved inexactly
+//   newton_forcing    its relative residual (inexact Newton)
+//   line_search       the damping of Kitagawa, Mérigot & Thibert
+//   continuation      the stages on ρ + ερ̄
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -85,8 +93,10 @@ struct SolverTimings {
   }
 };
 
-struct CapacityResult {
-  bool converged = false;
+/// The work of capacity solves: of one (CapacityResult), or summed over the
+/// solves of a longer computation (CentroidalResult::capacity,
+/// BlueNoiseResult::capacity) with +=.
+struct SolverCounts {
   int iterations = 0;              ///< Newton steps taken (accepted)
   int diagram_updates = 0;         ///< complex updates, line-search trials included
   int continuation_stages = 0;     ///< stages on ρ + ερ̄ (0: plain Newton on ρ)
@@ -97,13 +107,27 @@ struct CapacityResult {
   int cg_iterations = 0;           ///< preconditioned conjugate-gradient iterations
   int zero_weight_restarts = 0;    ///< starts with an empty cell that fell back to zero weights
   int trials_with_hidden_sites = 0;  ///< line-search trials rejected unmeasured: a site lost its cell
-  int trials_skipped = 0;  ///< line-search trials rejected without an update: a site certainly hidden (first_hiding)
+  int trials_skipped = 0;  ///< line-search trials rejected without an update: a site certainly hidden (HidingWitness)
+  SolverTimings timings;
+  SolverCounts& operator+=(const SolverCounts& o) {
+    iterations += o.iterations, diagram_updates += o.diagram_updates, continuation_stages += o.continuation_stages;
+    symbolic_analyses += o.symbolic_analyses, factorizations += o.factorizations;
+    multigrid_setups += o.multigrid_setups, multigrid_refreshes += o.multigrid_refreshes;
+    cg_iterations += o.cg_iterations, zero_weight_restarts += o.zero_weight_restarts;
+    trials_with_hidden_sites += o.trials_with_hidden_sites, trials_skipped += o.trials_skipped;
+    timings += o.timings;
+    return *this;
+  }
+};
+
+/// One capacity solve: its counts (the SolverCounts fields) and its outcome.
+struct CapacityResult : SolverCounts {
+  bool converged = false;
   double max_relative_error = 0;   ///< max_i |V_i^ρ - V̄_i| / V̄_i at the end, V̄ rescaled to sum to |Ω|^ρ as measured at the start
   std::vector<double> error_history;     ///< max relative error before each step, and at the end
   std::vector<double> residual_history;  ///< ‖V̄ - V^ρ‖₂, same points
   std::vector<double> step_history;      ///< accepted damping factor t of each step
   double seconds_total = 0;
-  SolverTimings timings;
   std::string message;
 };
 
@@ -228,24 +252,24 @@ Index hidden_site_count(const C& c) {
   return hidden;
 }
 
-/// Damped line searches: the witness (PowerDiagram::first_hiding) of the least
-/// step along dw from c's current weights that certainly hides a site, for a
-/// complex that can tell; steps beyond it are rejected without an update.
+/// Damped line searches: the witness (HidingWitness: c.first_hiding) of the
+/// least step along dw from c's current weights that certainly hides a site,
+/// for a complex that can tell; steps beyond it are rejected without an update.
 struct NoHidingWitness {
   double step = std::numeric_limits<double>::infinity();
 };
-template <class C, class Scalar>
-auto first_hiding(const C& c, std::span<const Scalar> dw) {
-  if constexpr (requires { c.first_hiding(dw); })
+template <Complex C>
+auto first_hiding(const C& c, std::span<const typename C::Scalar> dw) {
+  if constexpr (HidingWitness<C>)
     return c.first_hiding(dw);
   else
     return NoHidingWitness{};
 }
 /// Whether the trial weights w, t along the direction of `h`, certainly hide
 /// h's site (exact predicates); sets them as c's weights when it tests.
-template <class C, class Witness, class Scalar>
+template <Complex C, class Witness, class Scalar>
 bool certainly_hidden(C& c, const Witness& h, Scalar t, const std::vector<Scalar>& w) {
-  if constexpr (requires { c.hidden_by(h); }) {
+  if constexpr (HidingWitness<C>) {
     if (!(t > h.step)) return false;
     c.set_weights(std::span<const Scalar>(w));
     return c.hidden_by(h);
@@ -254,14 +278,19 @@ bool certainly_hidden(C& c, const Witness& h, Scalar t, const std::vector<Scalar
   }
 }
 
-/// The numbering of the unknowns for c (its spatial_rank(), when it has one),
-/// kept in state.numbering; a change drops the preconditioner built for the
-/// old one. A spatial numbering needs no breadth-first renumbering for the
-/// multigrid.
-template <class C, int D, class Scalar>
+/// Unknown of cell i in a numbering (empty: the cells' own).
+inline Index unknown_of(std::span<const Index> number, Index i) {
+  return number.empty() ? i : number[std::size_t(i)];
+}
+
+/// The numbering of the unknowns for c (its spatial_rank(), for a
+/// SpatiallyOrderedComplex), kept in state.numbering; a change drops the
+/// preconditioner built for the old one. A spatial numbering needs no
+/// breadth-first renumbering for the multigrid.
+template <Complex C, int D, class Scalar>
 std::span<const Index> sync_numbering(const C& c, CapacityState<D, Scalar>& state) {
-  state.linear.set_renumbering(!requires { c.spatial_rank(); });  // no-op when unchanged
-  if constexpr (requires { c.spatial_rank(); }) {
+  state.linear.set_renumbering(!SpatiallyOrderedComplex<C>);  // no-op when unchanged
+  if constexpr (SpatiallyOrderedComplex<C>) {
     const auto r = c.spatial_rank();
     if (!std::equal(r.begin(), r.end(), state.numbering.begin(), state.numbering.end())) {
       state.numbering.assign(r.begin(), r.end());
@@ -313,18 +342,392 @@ std::vector<typename C::Scalar> weights_following_sites(const C& c,
     change[f.i] += s, change[f.j] -= s;
   }
   const std::span<const Index> number = detail::sync_numbering(c, state);
-  auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
   detail::GaugedSystem<Scalar>& system = state.system;
   system.assemble(c, m, number);
   system.rhs.resize(n);
-  for (Index i = 0; i < n; ++i) system.rhs[at(i)] = -change[i];
+  for (Index i = 0; i < n; ++i) system.rhs[detail::unknown_of(number, i)] = -change[i];
   system.fix_gauge();
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> x;
   std::vector<Scalar> dw(std::size_t(n), Scalar(0));
   if (!state.linear.solve_near(system.h, system.rhs, x, tolerance)) return dw;
-  for (Index i = 0; i < n; ++i) dw[i] = x[at(i)];
+  for (Index i = 0; i < n; ++i) dw[i] = x[detail::unknown_of(number, i)];
   return dw;
 }
+
+namespace detail {
+
+/// Checks that there is one positive, finite target per cell; their sum.
+template <class Scalar>
+Scalar checked_target_sum(std::span<const Scalar> targets, Index n) {
+  if (Index(targets.size()) != n)
+    throw invalid_input("solve_capacities: " + std::to_string(targets.size()) + " targets for " + std::to_string(n) +
+                        " cells");
+  Scalar sum = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (!std::isfinite(targets[i]) || !(targets[i] > 0))
+      throw invalid_input("solve_capacities: target " + std::to_string(i) + " is " + std::to_string(targets[i]) +
+                          "; targets must be positive and finite");
+    sum += targets[i];
+  }
+  return sum;
+}
+
+/// The stopping criterion: max_i |V_i - V̄_i| / V̄_i.
+template <class Scalar>
+Scalar max_relative_error(std::span<const Scalar> mass, std::span<const Scalar> target) {
+  Scalar e = 0;
+  for (std::size_t i = 0; i < target.size(); ++i) e = std::max(e, std::abs(mass[i] - target[i]) / target[i]);
+  return e;
+}
+/// ‖V̄ - V‖₂ = ‖∇_w F‖ (2.20), which every damped step decreases.
+template <class Scalar>
+Scalar residual_norm(std::span<const Scalar> mass, std::span<const Scalar> target) {
+  Scalar s = 0;
+  for (std::size_t i = 0; i < target.size(); ++i) s += (target[i] - mass[i]) * (target[i] - mass[i]);
+  return std::sqrt(s);
+}
+template <class Scalar>
+Scalar min_mass(std::span<const Scalar> mass) {
+  return *std::min_element(mass.begin(), mass.end());
+}
+
+/// The relative linear residual η asked of the Newton system (2.22) (inexact
+/// Newton, Eisenstat & Walker, SISC 17, 1996): 1% of the capacity tolerance
+/// (relative, or of residual_tol against ‖V̄ - V^ρ‖; between 1e-10 and 1e-4)
+/// costs no Newton steps; far from the solution, 1% of the current max
+/// relative error `err` (at most 1e-4) keeps the convergence quadratic for
+/// fewer CG iterations. (10% and 1e-2 cost 10 Newton steps instead of 6 at
+/// 10^6 cells.)
+template <class Scalar>
+Scalar newton_forcing(Scalar tol, Scalar residual_tol, Scalar norm, Scalar err) {
+  const Scalar final_forcing = std::clamp(
+      Scalar(1e-2) * std::max(tol, residual_tol > 0 ? residual_tol / norm : Scalar(0)), Scalar(1e-10), Scalar(1e-4));
+  return std::max(final_forcing, std::min(Scalar(1e-4), Scalar(1e-2) * err));
+}
+
+/// The damping factor tried after t along a Newton step: t/2, except that
+/// after a full step (t = 1) fails the halving goes on from 4 times the last
+/// step taken when that is smaller than ½.
+template <class Scalar>
+Scalar next_damping(Scalar t, Scalar last_step) {
+  return t == 1 && 4 * last_step < Scalar(0.5) ? 4 * last_step : t / 2;
+}
+
+/// One capacity solve (see solve_capacities): the complex, the density and
+/// what the steps share (counters, work arrays, the weights being tried).
+template <MutableComplex C, class Rho>
+class CapacitySolver {
+ public:
+  using Scalar = typename C::Scalar;
+  using Measures = DensityMeasures<C::dimension, Scalar>;
+  using State = CapacityState<C::dimension, Scalar>;
+
+  CapacitySolver(C& c, const Rho& density, const CapacityOptions& options, State& state)
+      : c_(c), density_(density), options_(options), state_(state), n_(c.size()) {}
+
+  CapacityResult solve(std::span<const Scalar> targets) {
+    const Scalar target_sum = checked_target_sum(targets, n_);
+    w_.resize(n_);
+    for (Index i = 0; i < n_; ++i) w_[i] = options_.start_from_zero ? Scalar(0) : Scalar(c_.weight(i));
+    parts_ = normalized(state_.measures.parts | capacity_parts);
+    if (options_.start_from_zero && update(w_) == Update::failed)
+      throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
+    Measures& m = state_.measures;
+    if (options_.start_from_zero || m.size() != n_ || !has(m.parts, capacity_parts)) m = measure_now();
+    rescale_targets(targets, target_sum, m.total_mass());
+    start_linear_solver();
+    restart_if_a_cell_is_empty();
+    if (min_mass<Scalar>(m.mass) > 0) {
+      const Outcome o = newton_stage(m, 0, target_, Scalar(options_.tolerance));
+      if (o == Outcome::converged) return finish(true, "converged");
+      if (o == Outcome::out_of_iterations)
+        return finish(false, "no convergence in " + std::to_string(options_.max_iterations) +
+                                 " Newton iterations (max relative error " + sci(double(final_error())) + ")");
+    }
+    if constexpr (std::is_same_v<Rho, Uniform>) {
+      if (min_mass<Scalar>(m.mass) <= 0)
+        return finish(false, "cell " + std::to_string(std::min_element(m.mass.begin(), m.mass.end()) - m.mass.begin()) +
+                                 " has no volume even with zero weights");
+      return finish(false, "the Newton line search stalled (max relative error " + sci(double(final_error())) + ")");
+    } else {
+      return continuation();
+    }
+  }
+
+ private:
+  enum class Update { failed, hidden, built };
+  enum class Outcome { converged, stalled, out_of_iterations };
+  struct Step {
+    Scalar t, residual;  ///< damping factor taken, ‖V̄ - V‖₂ after it
+  };
+
+  /// Sets the weights and updates the complex. `trial`: a line-search trial,
+  /// where a hidden site has mass 0 < ε0 and the trial fails whatever the
+  /// measures say, so it is rejected before measuring them (a
+  /// TrialUpdatableComplex does not even measure its cells).
+  Update update(const std::vector<Scalar>& weights, bool trial = false) {
+    watch_.lap();
+    ++result_.diagram_updates;
+    Update outcome = Update::built;
+    try {
+      c_.set_weights(std::span<const Scalar>(weights));
+      if constexpr (TrialUpdatableComplex<C>) {
+        if (!trial)
+          c_.update();
+        else if (!c_.update_unless_hidden())
+          outcome = Update::hidden;
+      } else {
+        c_.update();
+        if (trial && hidden_site_count(c_) > 0) outcome = Update::hidden;
+      }
+    } catch (const numerical_error&) {  // e.g. weights too spread for a periodic diagram
+      outcome = Update::failed;
+    }
+    result_.timings.update += watch_.lap();
+    if (outcome == Update::hidden) ++result_.trials_with_hidden_sites;
+    return outcome;
+  }
+  void rebuild(const std::vector<Scalar>& weights, const char* what) {
+    if (update(weights) == Update::failed) throw numerical_error(std::string("solve_capacities: ") + what);
+  }
+  Measures measure_now() {
+    watch_.lap();
+    auto m = measure(c_, density_, parts_);
+    result_.timings.measure += watch_.lap();
+    return m;
+  }
+
+  /// V̄ rescaled to sum to |Ω|^ρ exactly, after checking that it nearly does.
+  void rescale_targets(std::span<const Scalar> targets, Scalar target_sum, Scalar total_mass) {
+    if (!(total_mass > 0) || !std::isfinite(total_mass))
+      throw invalid_input("solve_capacities: the density has no mass over the domain (|Ω|^ρ = " +
+                          std::to_string(total_mass) + ")");
+    if (std::abs(target_sum - total_mass) > options_.target_tolerance * total_mass)
+      throw invalid_input("solve_capacities: the targets sum to " + std::to_string(target_sum) +
+                          " but the domain has measure |Ω|^ρ = " + std::to_string(total_mass) +
+                          " (relative difference " + std::to_string(std::abs(target_sum - total_mass) / total_mass) +
+                          ", tolerance " + std::to_string(options_.target_tolerance) + ")");
+    total_mass_ = total_mass;
+    target_.resize(n_);
+    for (Index i = 0; i < n_; ++i) target_[i] = targets[i] * (total_mass / target_sum);
+  }
+
+  void start_linear_solver() {
+    SpdSolver<Scalar>& solver = state_.linear;
+    using LinearSolver = CapacityOptions::LinearSolver;
+    solver.set_preconditioner(options_.linear_solver == LinearSolver::multigrid ||
+                                      (options_.linear_solver == LinearSolver::automatic &&
+                                       n_ >= options_.multigrid_threshold)
+                                  ? Preconditioner::multigrid
+                                  : Preconditioner::cholesky);
+    analyses0_ = solver.analyses(), factorizations0_ = solver.factorizations();
+    multigrid_setups0_ = solver.multigrid_setups(), multigrid_refreshes0_ = solver.multigrid_refreshes();
+    cg_iterations0_ = solver.cg_iterations();
+  }
+
+  /// A start where some cell has no mass (hidden sites, or cells in a region
+  /// of zero density) falls back to zero weights, unless it is there already.
+  void restart_if_a_cell_is_empty() {
+    Measures& m = state_.measures;
+    if (!(min_mass<Scalar>(m.mass) <= 0) || std::all_of(w_.begin(), w_.end(), [](Scalar x) { return x == 0; }))
+      return;
+    std::fill(w_.begin(), w_.end(), Scalar(0));
+    ++result_.zero_weight_restarts;
+    rebuild(w_, "the complex cannot be built with zero weights");
+    m = measure_now();
+  }
+
+  /// Volumes and facet areas of the current complex: the measures of ρ = 1.
+  void measure_uniform() {
+    volume_.resize(n_);
+    for (Index i = 0; i < n_; ++i) volume_[i] = c_.is_hidden(i) ? Scalar(0) : Scalar(c_.volume(i));
+    const auto facets = c_.facets();
+    area_.resize(facets.size());
+    for (std::size_t k = 0; k < facets.size(); ++k) area_[k] = facets[k].area;
+  }
+  /// The measures of ρ made those of ρ + floor (floor = ερ̄), in place.
+  void add_floor(Measures& mm, Scalar floor) {
+    if (floor == 0) return;
+    measure_uniform();
+    for (Index i = 0; i < n_; ++i) mm.mass[i] += floor * volume_[i];
+    for (std::size_t k = 0; k < area_.size(); ++k) mm.facet_mass[k] += floor * area_[k];
+  }
+
+  /// Continuation on ρ + ερ̄, ε = 1, 0.1, ..., 1e-12 (every cell has mass for
+  /// ε > 0): after each stage, a plain stage on ρ from there, kept if it
+  /// converges.
+  CapacityResult continuation() {
+    Measures& m = state_.measures;
+    restart_if_a_cell_is_empty();
+    measure_uniform();
+    const Scalar domain_volume = std::accumulate(volume_.begin(), volume_.end(), Scalar(0));
+    const Scalar mean_density = total_mass_ / domain_volume;
+    for (Scalar eps = 1; eps >= Scalar(1e-12); eps /= 10) {
+      ++result_.continuation_stages;
+      // the targets of ρ + floor: V̄ scaled to its total |Ω|^ρ + floor |Ω|
+      const Scalar floor = eps * mean_density;
+      std::vector<Scalar> floored(n_);
+      for (Index i = 0; i < n_; ++i) floored[i] = target_[i] * (total_mass_ + floor * domain_volume) / total_mass_;
+      const Outcome o = newton_stage(m, floor, floored, std::max(Scalar(options_.tolerance), Scalar(1e-2) * eps));
+      m = measure_now();  // of ρ alone
+      if (o == Outcome::out_of_iterations) break;
+      if (o == Outcome::stalled || min_mass<Scalar>(m.mass) <= 0) continue;
+      const std::vector<Scalar> saved = w_;
+      const Outcome plain = newton_stage(m, 0, target_, Scalar(options_.tolerance));
+      if (plain == Outcome::converged)
+        return finish(true, "converged (after " + std::to_string(result_.continuation_stages) +
+                                " continuation stages on rho + eps)");
+      if (plain == Outcome::out_of_iterations) break;
+      w_ = saved;
+      rebuild(w_, "cannot rebuild the complex at accepted weights");
+      m = measure_now();
+    }
+    return finish(false, "no convergence: some cells cannot reach their targets (zero-density regions or a "
+                         "density with disconnected support); max relative error " +
+                             sci(double(final_error())));
+  }
+
+  /// A damped Newton stage on ρ + floor (floor 0: ρ itself) towards targets
+  /// `tgt`, from the complex's current state: Newton steps (2.22) damped by
+  /// line_search. mm holds the measures of ρ on entry, of ρ + floor on exit.
+  Outcome newton_stage(Measures& mm, Scalar floor, const std::vector<Scalar>& tgt, Scalar tol) {
+    add_floor(mm, floor);
+    const std::span<const Scalar> target(tgt);
+    // ε0 of the damping rule
+    const Scalar eps0 = Scalar(0.5) * std::min(*std::min_element(tgt.begin(), tgt.end()), min_mass<Scalar>(mm.mass));
+    const Scalar residual_tol =
+        Scalar(options_.residual_tolerance) * std::accumulate(tgt.begin(), tgt.end(), Scalar(0)) / Scalar(n_);
+    Scalar norm = residual_norm<Scalar>(mm.mass, target);
+    Scalar last_step = 1;
+    for (bool first_step = true;; first_step = false) {
+      const Scalar err = max_relative_error<Scalar>(mm.mass, target);
+      if (floor == 0) {
+        result_.error_history.push_back(double(err));
+        result_.residual_history.push_back(double(norm));
+      }
+      if (err <= tol || norm <= residual_tol) return Outcome::converged;
+      if (result_.iterations >= options_.max_iterations) return Outcome::out_of_iterations;
+      if (!newton_direction(mm, target, newton_forcing(tol, residual_tol, norm, err))) return Outcome::stalled;
+      const std::optional<Step> step =
+          line_search(mm, floor, target, eps0, norm, err, last_step, last_step < 1 || first_step);
+      if (!step) {
+        rebuild(w_, "cannot rebuild the complex at accepted weights");
+        mm = measure_now();
+        return Outcome::stalled;
+      }
+      norm = step->residual;
+      ++result_.iterations;
+      result_.step_history.push_back(double(step->t));
+      last_step = step->t;
+    }
+  }
+
+  /// The Newton direction δw of (2.22), ½Δ^ρ δw = V̄ - V^ρ with one weight
+  /// pinned per connected component, solved to the relative residual
+  /// `forcing` into step_ (cell order); w0_ <- w_, the weights it starts from.
+  /// False when the system cannot be solved.
+  bool newton_direction(const Measures& mm, std::span<const Scalar> tgt, Scalar forcing) {
+    // Unknown k = unknown_of(number, i) (the complex's spatial numbering, when
+    // it has one): every loop walks the numbered arrays in order (at 10^6
+    // cells, loops that jump through them cost more than the assembly).
+    watch_.lap();
+    const std::span<const Index> number = sync_numbering(c_, state_);
+    GaugedSystem<Scalar>& system = state_.system;
+    system.assemble(c_, mm, number);
+    system.rhs.resize(n_);
+    parallel_entries(n_, [&](Index i) { system.rhs[unknown_of(number, i)] = tgt[i] - mm.mass[i]; });
+    system.fix_gauge();
+    result_.timings.assembly += watch_.lap();
+    // nearby systems: CG preconditioned by the last factor, or a new one
+    SpdSolver<Scalar>& solver = state_.linear;
+    const double setup0 = solver.setup_seconds(), solve0 = solver.solve_seconds();
+    const bool solved = solver.solve_near(system.h, system.rhs, dw_, forcing);
+    watch_.lap();
+    result_.timings.preconditioner += solver.setup_seconds() - setup0;
+    result_.timings.solve += solver.solve_seconds() - solve0;
+    if (!solved) return false;
+    w0_ = w_;
+    step_.resize(n_);
+    parallel_entries(n_, [&](Index i) { step_[i] = dw_[unknown_of(number, i)]; });
+    return true;
+  }
+
+  /// The damping of Kitagawa, Mérigot & Thibert (JEMS 2019): w = w0 + t δw
+  /// for t = 1, then next_damping, until every cell keeps a mass >= ε0 and
+  /// ‖V̄ - V‖₂ has decreased from `norm` by the factor (1 - t/2) (or, for t =
+  /// 1, the max relative error `err` halved: at the round-off floor of the
+  /// norm). In damped phases (`damped`: after a damped step, or the first of
+  /// a stage) the trials beyond the first step that certainly hides a site
+  /// are not even built. Empty when no trial is accepted (w_ is w0_ again,
+  /// the complex not yet rebuilt).
+  std::optional<Step> line_search(Measures& mm, Scalar floor, std::span<const Scalar> tgt, Scalar eps0, Scalar norm,
+                                  Scalar err, Scalar last_step, bool damped) {
+    watch_.lap();
+    const std::span<const Scalar> direction(step_);
+    using Witness = decltype(first_hiding(std::as_const(c_), direction));
+    const Witness hiding = damped ? first_hiding(std::as_const(c_), direction) : Witness{};
+    result_.timings.update += watch_.lap();
+    Scalar t = 1;
+    for (int halving = 0; halving <= options_.max_halvings; ++halving, t = next_damping(t, last_step)) {
+      for (Index i = 0; i < n_; ++i) w_[i] = w0_[i] + t * step_[i];
+      if (certainly_hidden(c_, hiding, t, w_)) {
+        ++result_.trials_skipped;
+        continue;
+      }
+      if (update(w_, /*trial=*/true) != Update::built) continue;
+      mm = measure_now();
+      add_floor(mm, floor);
+      const Scalar trial = residual_norm<Scalar>(mm.mass, tgt);
+      // Near the solution ‖V̄ - V^ρ‖₂ reaches the round-off of the measures
+      // (at 10^6 cells, ~1e-17 per cell) while a few cells still miss the
+      // relative tolerance: a full step that halves the max relative error
+      // is accepted then too.
+      if (min_mass<Scalar>(mm.mass) >= eps0 &&
+          (trial <= (1 - t / 2) * norm || (t == 1 && max_relative_error<Scalar>(mm.mass, tgt) <= err / 2)))
+        return Step{t, trial};
+    }
+    w_ = w0_;
+    return std::nullopt;
+  }
+
+  Scalar final_error() const { return max_relative_error<Scalar>(state_.measures.mass, target_); }
+
+  CapacityResult finish(bool ok, std::string message) {
+    const SpdSolver<Scalar>& solver = state_.linear;
+    result_.converged = ok;
+    result_.max_relative_error = double(final_error());
+    result_.symbolic_analyses = solver.analyses() - analyses0_;
+    result_.factorizations = solver.factorizations() - factorizations0_;
+    result_.multigrid_setups = solver.multigrid_setups() - multigrid_setups0_;
+    result_.multigrid_refreshes = solver.multigrid_refreshes() - multigrid_refreshes0_;
+    result_.cg_iterations = solver.cg_iterations() - cg_iterations0_;
+    result_.message = std::move(message);
+    if (!ok) {
+      result_.message += "; error history:";
+      for (double e : result_.error_history) result_.message.append(" ").append(sci(e));
+    }
+    result_.seconds_total = total_.lap();
+    if (!ok && options_.throw_on_failure) throw numerical_error("solve_capacities: " + result_.message);
+    return std::move(result_);
+  }
+
+  C& c_;
+  const Rho& density_;
+  const CapacityOptions& options_;
+  State& state_;
+  const Index n_;
+  Stopwatch total_, watch_;
+  CapacityResult result_;
+  MeasureParts parts_ = capacity_parts;
+  Scalar total_mass_ = 0;                  ///< |Ω|^ρ, as measured at the start
+  std::vector<Scalar> target_;             ///< V̄, rescaled to sum to |Ω|^ρ
+  std::vector<Scalar> w_, w0_, step_;      ///< the weights tried, the step's start, δw (cell order)
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> dw_;  ///< δw in the numbered unknowns
+  std::vector<Scalar> volume_, area_;      ///< the uniform measures of add_floor
+  int analyses0_ = 0, factorizations0_ = 0, multigrid_setups0_ = 0, multigrid_refreshes0_ = 0, cg_iterations0_ = 0;
+};
+
+}  // namespace detail
 
 /// Solves for the weights of `c` that give cell i the mass targets[i] under
 /// `density`; leaves c updated at the solution. Targets must be positive and
@@ -334,319 +737,8 @@ template <MutableComplex C, class Rho = Uniform>
   requires DensityFor<Rho, C>
 CapacityResult solve_capacities(C& c, std::span<const typename C::Scalar> targets, const Rho& density,
                                 const CapacityOptions& options, CapacityState<C::dimension, typename C::Scalar>& state) {
-  using Scalar = typename C::Scalar;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  constexpr bool uniform = std::is_same_v<Rho, Uniform>;
-  detail::Stopwatch total, watch;
-  CapacityResult result;
-  const Index n = c.size();
-
-  // ---- targets
-  if (Index(targets.size()) != n)
-    throw invalid_input("solve_capacities: " + std::to_string(targets.size()) + " targets for " + std::to_string(n) +
-                        " cells");
-  Scalar target_sum = 0;
-  for (Index i = 0; i < n; ++i) {
-    if (!std::isfinite(targets[i]) || !(targets[i] > 0))
-      throw invalid_input("solve_capacities: target " + std::to_string(i) + " is " + std::to_string(targets[i]) +
-                          "; targets must be positive and finite");
-    target_sum += targets[i];
-  }
-
-  std::vector<Scalar> w(n);
-  for (Index i = 0; i < n; ++i) w[i] = options.start_from_zero ? Scalar(0) : Scalar(c.weight(i));
-  // An update of the complex; `trial`: a line-search trial, where a hidden
-  // site has mass 0 < eps0 and the trial fails whatever the measures say, so
-  // it is rejected before measuring them (and a complex with
-  // update_unless_hidden() does not even measure its cells).
-  enum class Update { failed, hidden, built };
-  auto update = [&](const std::vector<Scalar>& weights, bool trial = false) {
-    watch.lap();
-    ++result.diagram_updates;
-    Update outcome = Update::built;
-    try {
-      c.set_weights(std::span<const Scalar>(weights));
-      if constexpr (requires { { c.update_unless_hidden() } -> std::same_as<bool>; }) {
-        if (!trial)
-          c.update();
-        else if (!c.update_unless_hidden())
-          outcome = Update::hidden;
-      } else {
-        c.update();
-        if (trial && detail::hidden_site_count(c) > 0) outcome = Update::hidden;
-      }
-    } catch (const numerical_error&) {  // e.g. weights too spread for a periodic diagram
-      outcome = Update::failed;
-    }
-    result.timings.update += watch.lap();
-    if (outcome == Update::hidden) ++result.trials_with_hidden_sites;
-    return outcome;
-  };
-  const MeasureParts parts = normalized(state.measures.parts | capacity_parts);
-  auto measure_now = [&]() {
-    watch.lap();
-    auto mm = measure(c, density, parts);
-    result.timings.measure += watch.lap();
-    return mm;
-  };
-  if (options.start_from_zero && update(w) == Update::failed)
-    throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
-  auto& m = state.measures;
-  if (options.start_from_zero || m.size() != n || !has(m.parts, capacity_parts)) m = measure_now();
-
-  const Scalar total_mass = m.total_mass();
-  if (!(total_mass > 0) || !std::isfinite(total_mass))
-    throw invalid_input("solve_capacities: the density has no mass over the domain (|Ω|^ρ = " +
-                        std::to_string(total_mass) + ")");
-  if (std::abs(target_sum - total_mass) > options.target_tolerance * total_mass)
-    throw invalid_input("solve_capacities: the targets sum to " + std::to_string(target_sum) +
-                        " but the domain has measure |Ω|^ρ = " + std::to_string(total_mass) +
-                        " (relative difference " + std::to_string(std::abs(target_sum - total_mass) / total_mass) +
-                        ", tolerance " + std::to_string(options.target_tolerance) + ")");
-  std::vector<Scalar> target(n);
-  for (Index i = 0; i < n; ++i) target[i] = targets[i] * (total_mass / target_sum);
-
-  // Uniform measures of the current complex, for the ρ + ερ̄ continuation.
-  std::vector<Scalar> volume, area;
-  Scalar domain_volume = 0;
-  auto uniform_parts = [&]() {
-    volume.resize(n);
-    for (Index i = 0; i < n; ++i) volume[i] = c.is_hidden(i) ? Scalar(0) : Scalar(c.volume(i));
-    const auto facets = c.facets();
-    area.resize(facets.size());
-    for (std::size_t k = 0; k < facets.size(); ++k) area[k] = facets[k].area;
-  };
-
-  SpdSolver<Scalar>& solver = state.linear;
-  using LinearSolver = CapacityOptions::LinearSolver;
-  solver.set_preconditioner(options.linear_solver == LinearSolver::multigrid ||
-                                    (options.linear_solver == LinearSolver::automatic && n >= options.multigrid_threshold)
-                                ? Preconditioner::multigrid
-                                : Preconditioner::cholesky);
-  const int analyses0 = solver.analyses(), factorizations0 = solver.factorizations(),
-            multigrid_setups0 = solver.multigrid_setups(), multigrid_refreshes0 = solver.multigrid_refreshes(),
-            cg_iterations0 = solver.cg_iterations();
-  // The Newton system and its work arrays, their storage reused from step to step.
-  detail::GaugedSystem<Scalar>& system = state.system;
-  Vector dw;
-  std::vector<Scalar> w0(n), step(n);
-  auto max_error = [&](std::span<const Scalar> mass, std::span<const Scalar> tgt) {
-    Scalar e = 0;
-    for (Index i = 0; i < n; ++i) e = std::max(e, std::abs(mass[i] - tgt[i]) / tgt[i]);
-    return e;
-  };
-  auto residual_norm = [&](std::span<const Scalar> mass, std::span<const Scalar> tgt) {
-    Scalar s = 0;
-    for (Index i = 0; i < n; ++i) s += (tgt[i] - mass[i]) * (tgt[i] - mass[i]);
-    return std::sqrt(s);
-  };
-  auto min_mass = [&](std::span<const Scalar> mass) { return *std::min_element(mass.begin(), mass.end()); };
-
-  // Measures of ρ + floor (floor = ερ̄), in place.
-  auto add_floor = [&](DensityMeasures<C::dimension, Scalar>& mm, Scalar floor) {
-    if (floor == 0) return;
-    uniform_parts();
-    for (Index i = 0; i < n; ++i) mm.mass[i] += floor * volume[i];
-    for (std::size_t k = 0; k < area.size(); ++k) mm.facet_mass[k] += floor * area[k];
-  };
-
-  enum class Outcome { converged, stalled, out_of_iterations };
-  // Damped Newton on ρ + floor from the complex's current state; mm holds the
-  // measures of ρ on entry, of ρ + floor on exit.
-  auto newton = [&](DensityMeasures<C::dimension, Scalar>& mm, Scalar floor, Scalar tol) -> Outcome {
-    std::vector<Scalar> tgt = target;
-    if (floor != 0) {
-      for (Index i = 0; i < n; ++i) tgt[i] = target[i] * (total_mass + floor * domain_volume) / total_mass;
-    }
-    add_floor(mm, floor);
-    const Scalar eps0 = Scalar(0.5) * std::min(*std::min_element(tgt.begin(), tgt.end()), min_mass(mm.mass));
-    const Scalar residual_tol =
-        Scalar(options.residual_tolerance) * std::accumulate(tgt.begin(), tgt.end(), Scalar(0)) / Scalar(n);
-    Scalar norm = residual_norm(mm.mass, tgt);
-    Scalar last_step = 1;
-    bool first_step = true;
-    for (;;) {
-      const Scalar err = max_error(mm.mass, tgt);
-      if (floor == 0) {
-        result.error_history.push_back(double(err));
-        result.residual_history.push_back(double(norm));
-      }
-      if (err <= tol || norm <= residual_tol) return Outcome::converged;
-      if (result.iterations >= options.max_iterations) return Outcome::out_of_iterations;
-      // (2.22) ½Δ^ρ δw = V̄ - V^ρ, one weight pinned per component; cell i
-      // is unknown at(i) (the complex's spatial numbering, when it has one).
-      // Unknown k = at(i) from here on: every loop walks the numbered arrays in
-      // order (at 10^6 cells, loops that jump through them cost more than the
-      // assembly).
-      watch.lap();
-      const std::span<const Index> number = detail::sync_numbering(c, state);
-      auto at = [&](Index i) { return number.empty() ? i : number[std::size_t(i)]; };
-      system.assemble(c, mm, number);
-      system.rhs.resize(n);
-      detail::parallel_entries(n, [&](Index i) { system.rhs[at(i)] = tgt[i] - mm.mass[i]; });
-      system.fix_gauge();
-      result.timings.assembly += watch.lap();
-      // Nearby systems: CG preconditioned by the last factor, or a new one.
-      // Inexact Newton: a relative linear residual of 1% of the capacity
-      // tolerance (relative, or of residual_tol against ‖V̄ - V^ρ‖; between
-      // 1e-10 and 1e-4) costs no Newton steps; far from the solution, 1% of
-      // the current max relative error (at most 1e-4) keeps the convergence
-      // quadratic (Eisenstat & Walker, SISC 17, 1996) for fewer CG
-      // iterations. (10% and 1e-2 cost 10 Newton steps instead of 6 at 10^6.)
-      const double setup0 = solver.setup_seconds(), solve0 = solver.solve_seconds();
-      const Scalar final_forcing =
-          std::clamp(Scalar(1e-2) * std::max(tol, residual_tol > 0 ? residual_tol / norm : Scalar(0)), Scalar(1e-10),
-                     Scalar(1e-4));
-      const Scalar forcing = std::max(final_forcing, std::min(Scalar(1e-4), Scalar(1e-2) * err));
-      const bool solved = solver.solve_near(system.h, system.rhs, dw, forcing);
-      watch.lap();
-      result.timings.preconditioner += solver.setup_seconds() - setup0;
-      result.timings.solve += solver.solve_seconds() - solve0;
-      if (!solved) return Outcome::stalled;
-      // Kitagawa-Mérigot-Thibert damping.
-      w0 = w;
-      detail::parallel_entries(n, [&](Index i) { step[i] = dw[at(i)]; });
-      Scalar t = 1;
-      bool accepted = false;
-      // In damped phases (the last step, or the first of a solve), the trials
-      // beyond the first step that certainly hides a site are not even built.
-      watch.lap();
-      const std::span<const Scalar> direction(step);
-      using Witness = decltype(detail::first_hiding(std::as_const(c), direction));
-      const Witness hiding =
-          last_step < 1 || first_step ? detail::first_hiding(std::as_const(c), direction) : Witness{};
-      first_step = false;
-      result.timings.update += watch.lap();
-      // after a full step fails, the halving jumps to 4 times the last step
-      auto next_t = [&](Scalar x) { return x == 1 && 4 * last_step < Scalar(0.5) ? 4 * last_step : x / 2; };
-      for (int halving = 0; halving <= options.max_halvings; ++halving, t = next_t(t)) {
-        for (Index i = 0; i < n; ++i) w[i] = w0[i] + t * step[i];
-        if (detail::certainly_hidden(c, hiding, t, w)) {
-          ++result.trials_skipped;
-          continue;
-        }
-        if (update(w, /*trial=*/true) != Update::built) continue;
-        mm = measure_now();
-        add_floor(mm, floor);
-        const Scalar trial = residual_norm(mm.mass, tgt);
-        // Near the solution ‖V̄ - V^ρ‖₂ reaches the round-off of the measures
-        // (at 10^6 cells, ~1e-17 per cell) while a few cells still miss the
-        // relative tolerance: a full step that halves the max relative error
-        // is accepted then too.
-        if (min_mass(mm.mass) >= eps0 &&
-            (trial <= (1 - t / 2) * norm || (t == 1 && max_error(mm.mass, tgt) <= err / 2))) {
-          norm = trial;
-          accepted = true;
-          break;
-        }
-      }
-      if (!accepted) {
-        w = w0;
-        if (update(w) == Update::failed) throw numerical_error("solve_capacities: cannot rebuild the complex at accepted weights");
-        mm = measure_now();
-        return Outcome::stalled;
-      }
-      ++result.iterations;
-      result.step_history.push_back(double(t));
-      last_step = t;
-    }
-    return Outcome::converged;
-  };
-  // The measures of ρ alone at the current state, after a stage on ρ + floor.
-  auto remeasure = [&]() { m = measure_now(); };
-
-  auto finish = [&](bool ok, std::string message) {
-    result.converged = ok;
-    result.max_relative_error = double(max_error(m.mass, target));
-    result.symbolic_analyses = solver.analyses() - analyses0;
-    result.factorizations = solver.factorizations() - factorizations0;
-    result.multigrid_setups = solver.multigrid_setups() - multigrid_setups0;
-    result.multigrid_refreshes = solver.multigrid_refreshes() - multigrid_refreshes0;
-    result.cg_iterations = solver.cg_iterations() - cg_iterations0;
-    result.message = std::move(message);
-    if (!ok) {
-      result.message += "; error history:";
-      for (double e : result.error_history) result.message.append(" ").append(detail::sci(e));
-    }
-    result.seconds_total = total.lap();
-    if (!ok && options.throw_on_failure) throw numerical_error("solve_capacities: " + result.message);
-    return result;
-  };
-
-  // ---- a start where every cell has mass
-  if (min_mass(m.mass) <= 0) {
-    const bool zero = std::all_of(w.begin(), w.end(), [](Scalar x) { return x == 0; });
-    if (!zero) {
-      std::fill(w.begin(), w.end(), Scalar(0));
-      ++result.zero_weight_restarts;
-      if (update(w) == Update::failed) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
-      m = measure_now();
-    }
-  }
-  if (min_mass(m.mass) > 0) {
-    const Outcome o = newton(m, 0, Scalar(options.tolerance));
-    if (o == Outcome::converged) return finish(true, "converged");
-    if (o == Outcome::out_of_iterations)
-      return finish(false, "no convergence in " + std::to_string(options.max_iterations) +
-                               " Newton iterations (max relative error " +
-                               detail::sci(double(max_error(m.mass, target))) + ")");
-  }
-  if constexpr (uniform) {
-    if (min_mass(m.mass) <= 0)
-      return finish(false, "cell " + std::to_string(std::min_element(m.mass.begin(), m.mass.end()) - m.mass.begin()) +
-                               " has no volume even with zero weights");
-    return finish(false, "the Newton line search stalled (max relative error " +
-                             detail::sci(double(max_error(m.mass, target))) + ")");
-  } else {
-    // ---- continuation on ρ + ερ̄: every cell has mass for ε > 0.
-    if (std::any_of(w.begin(), w.end(), [](Scalar x) { return x != 0; }) && min_mass(m.mass) <= 0) {
-      std::fill(w.begin(), w.end(), Scalar(0));
-      ++result.zero_weight_restarts;
-      if (update(w) == Update::failed) throw numerical_error("solve_capacities: the complex cannot be built with zero weights");
-      m = measure_now();
-    }
-    uniform_parts();
-    domain_volume = std::accumulate(volume.begin(), volume.end(), Scalar(0));
-    const Scalar mean_density = total_mass / domain_volume;
-    for (Scalar eps = 1; eps >= Scalar(1e-12); eps /= 10) {
-      ++result.continuation_stages;
-      std::vector<Scalar> saved = w;
-      const Outcome o = newton(m, eps * mean_density, std::max(Scalar(options.tolerance), Scalar(1e-2) * eps));
-      remeasure();
-      if (o == Outcome::out_of_iterations) break;
-      if (o == Outcome::stalled) continue;
-      if (min_mass(m.mass) <= 0) continue;
-      saved = w;
-      const Outcome plain = newton(m, 0, Scalar(options.tolerance));
-      if (plain == Outcome::converged) return finish(true, "converged (after " +
-                                                               std::to_string(result.continuation_stages) +
-                                                               " continuation stages on rho + eps)");
-      if (plain == Outcome::out_of_iterations) break;
-      w = saved;
-      if (update(w) == Update::failed) throw numerical_error("solve_capacities: cannot rebuild the complex at accepted weights");
-      remeasure();
-    }
-    return finish(false, "no convergence: some cells cannot reach their targets (zero-density regions or a "
-                         "density with disconnected support); max relative error " +
-                             detail::sci(double(max_error(m.mass, target))));
-  }
+  return detail::CapacitySolver<C, Rho>(c, density, options, state).solve(targets);
 }
-
-namespace detail {
-/// Adds the counts of one capacity solve to a caller's totals (the
-/// capacity_* fields of CentroidalResult and BlueNoiseResult); the caller
-/// adds the seconds it attributes to the solve.
-template <class Totals>
-void add_capacity_counts(Totals& t, const CapacityResult& r) {
-  t.capacity_iterations += r.iterations;
-  t.factorizations += r.factorizations;
-  t.cg_iterations += r.cg_iterations;
-  t.capacity_restarts += r.zero_weight_restarts;
-  t.capacity_trials_with_hidden_sites += r.trials_with_hidden_sites;
-  t.capacity_trials_skipped += r.trials_skipped;
-  t.timings += r.timings;
-}
-}  // namespace detail
 
 /// The same from a fresh state (measures the current state first).
 template <MutableComplex C, class Rho = Uniform>

@@ -62,23 +62,16 @@ struct CentroidalOptions {
   /// send the next capacity solve back to zero weights: about 15 Newton steps
   /// at 10^6 stippled points. A move that hides more is too large for the
   /// prediction (the first ones from random points hide ~9% of the sites);
-  /// it is taken whole. Stippling 10^6 points: 152 -> 136 Newton steps, 4 ->
-  /// 1 restarts; halving every move that hides sites (1 here) gives 130 and 0
-  /// there but 50 instead of 41 at 10^5 (docs/performance-notes.md,
-  /// centroidal and Lloyd moves).
+  /// it is taken whole (measurements in docs/performance-notes.md, centroidal
+  /// and Lloyd moves).
   double shorten_moves_hiding = 1e-3;
 };
 
 struct CentroidalResult {
   bool converged = false;
   int iterations = 0;                    ///< position steps taken
-  int capacity_iterations = 0;           ///< Newton steps of all capacity solves
-  int factorizations = 0;                ///< their Cholesky factorizations (the rest: conjugate gradients)
-  int cg_iterations = 0;                 ///< their conjugate-gradient iterations
-  int capacity_restarts = 0;             ///< solves that began with an empty cell and fell back to zero weights
+  SolverCounts capacity;                 ///< the capacity solves, summed (enforce_capacities)
   int shortened_moves = 0;               ///< moves halved because they hid a few sites (shorten_moves_hiding)
-  int capacity_trials_with_hidden_sites = 0;  ///< their line-search trials rejected unmeasured (a site lost its cell)
-  int capacity_trials_skipped = 0;  ///< their line-search trials rejected without an update (a site certainly hidden)
   std::vector<double> energy_history;    ///< F^ρ before each step, and at the end
   std::vector<double> gradient_history;  ///< ‖∇_q F^ρ‖ / (√n m h), same points
   double seconds_total = 0, seconds_capacity = 0;
@@ -119,12 +112,15 @@ bool place_sites(const C& c, Points& q) {
 }  // namespace detail
 
 /// Moves the sites of `c` towards a centroidal power diagram of `density`.
+/// Needs the cell moments b_i^ρ (an EmbeddedComplex); CentroidalMethod::newton
+/// also needs the facet covariances, which measure() computes for a complex
+/// with cell simplices (SimplicialCells) and refuses otherwise.
 /// `capacity` carries the last Cholesky factor of the capacity solves from the
 /// caller's earlier solves into this call and out of it; on return its
 /// measures are those of the final state (the parts of MeasureParts::standard,
 /// MeasureParts::all for Newton), so a caller can go on without measuring.
 template <MovableComplex C, class Rho = Uniform>
-  requires DensityFor<Rho, C>
+  requires EmbeddedComplex<C> && DensityFor<Rho, C>
 CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& options,
                             CapacityState<C::dimension, typename C::Scalar>& capacity) {
   constexpr int D = C::dimension;
@@ -206,7 +202,8 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
       }
       const auto r = solve_capacities(c, tspan, density, options.capacity, capacity);
       m = std::move(capacity.measures);
-      detail::add_capacity_counts(result, r);
+      result.capacity += r;
+      result.timings += r.timings;
       result.seconds_capacity += cap.lap();
     }
     measured = true;
@@ -331,7 +328,7 @@ CentroidalResult centroidal(C& c, const Rho& density, const CentroidalOptions& o
 
 /// The same with a fresh CapacityState.
 template <MovableComplex C, class Rho = Uniform>
-  requires DensityFor<Rho, C>
+  requires EmbeddedComplex<C> && DensityFor<Rho, C>
 CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptions& options = {}) {
   CapacityState<C::dimension, typename C::Scalar> capacity;
   return centroidal(c, density, options, capacity);
@@ -339,7 +336,7 @@ CentroidalResult centroidal(C& c, const Rho& density = {}, const CentroidalOptio
 
 /// One Lloyd step at fixed weights: q_i <- b_i^ρ (cells of zero mass stay).
 template <MovableComplex C, class Rho = Uniform>
-  requires DensityFor<Rho, C>
+  requires EmbeddedComplex<C> && DensityFor<Rho, C>
 void lloyd_step(C& c, const Rho& density = {}) {
   const auto m = measure(c, density, MeasureParts::mass | MeasureParts::moments);
   PointList<C::dimension, typename C::Scalar> q(c.size());

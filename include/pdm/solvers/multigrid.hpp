@@ -37,7 +37,7 @@
 //                factor are recomputed with the old prolongators: less than
 //                half a set-up's cost, and nearly a fresh hierarchy's
 //                convergence (at 10^6 cells, 10-14 CG iterations to 1e-4
-//                against 16-26 with the old operators).
+//                against 16-26 with the operators of the previous matrix).
 //
 // Matrix-vector products and smoothing sweeps run in parallel over rows with
 // TBB; every entry is computed by one task in a fixed order, so results do
