@@ -1,12 +1,17 @@
 // pdm analyze: spectral and spatial statistics of a 2D point set in [0,1)^2
-// (periodogram, radial power spectrum, Ulichney anisotropy, δ_X), as text
-// and PNG plots, for comparison with PSA and UTK.
+// (periodogram, radial power spectrum and its peak, Ulichney anisotropy, δ_X,
+// the Delaunay valence histogram; with --density, the same statistics inside
+// density bands), as text and PNG plots, for comparison with PSA and UTK.
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "render.hpp"
 #include "common.hpp"
+#include "sampling_common.hpp"
+#include "pdm/power/power_diagram.hpp"
 #include "pdm/sampling/point_set_analysis.hpp"
+#include "pdm/sampling/regularity.hpp"
 
 namespace pdm_tool {
 namespace {
@@ -15,7 +20,60 @@ struct Args {
   std::string points, out;
   bool torus = false;
   int max_frequency = 0;
+  std::string density;
+  int bands = 4;
 };
+
+/// Delaunay valences of the points (periodic on the torus; in the square a
+/// boundary cell counts only its neighbours inside).
+std::vector<pdm::Index> point_valences(const pdm::PointList<2>& p, bool torus) {
+  if (torus) return pdm::valences(pdm::PowerDiagram<2>(pdm::PeriodicBox<2>(), p));
+  return pdm::valences(pdm::PowerDiagram<2>(pdm::Box<2>(), p));
+}
+
+/// ∫ρ over the unit square (midpoint rule, 1024² cells).
+double unit_square_mass(const std::function<double(const pdm::Vec<2>&)>& rho) {
+  const int g = 1024;
+  double total = 0;
+  for (int y = 0; y < g; ++y)
+    for (int x = 0; x < g; ++x) total += rho(pdm::Vec<2>((x + 0.5) / g, (y + 0.5) / g));
+  return total / (double(g) * g);
+}
+
+/// Statistics inside density bands: nearest distances in units of the local
+/// hexagonal spacing d_hex √(M / ρ(q_i)) (M = ∫ρ, |Ω| = 1).
+void write_bands(const Args& a, const pdm::PointList<2>& p, std::span<const pdm::Index> valence) {
+  const auto rho = unit_square_density(a.density);
+  const double M = unit_square_mass(rho);
+  if (!(M > 0)) throw user_error("--density " + a.density + ": the density has no mass on the unit square");
+  const auto nn = pdm::nearest_neighbour_distances(p, a.torus);
+  const double d_hex = pdm::hexagonal_spacing(p.size());
+  std::vector<double> key, normalized;
+  std::vector<pdm::Index> val;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = rho(p[i]);
+    if (!(r > 0)) continue;  // no local spacing where the density vanishes
+    key.push_back(r);
+    normalized.push_back(nn[i] / (d_hex * std::sqrt(M / r)));
+    val.push_back(valence[i]);
+  }
+  if (key.size() < std::size_t(a.bands))
+    throw user_error("--bands " + std::to_string(a.bands) + ": only " + std::to_string(key.size()) +
+                     " points lie where the density is positive");
+  const auto bands = pdm::band_statistics(key, val, normalized, a.bands);
+  std::ofstream s(a.out + "/bands.txt");
+  s << "# density bands of equal count: rho_min rho_max points valence6_share delta_min delta_mean "
+       "(distances / local d_hex)\n";
+  std::cout << "density bands (" << a.density << ", " << p.size() - key.size() << " points at zero density left out):\n";
+  for (const auto& b : bands) {
+    s << b.lower << ' ' << b.upper << ' ' << b.count << ' ' << b.valence6_share << ' ' << b.delta_min << ' '
+      << b.delta_mean << '\n';
+    std::cout << "  rho " << format_number_short(b.lower) << ".." << format_number_short(b.upper) << ": "
+              << b.count << " points, valence-6 share " << format_number_short(b.valence6_share) << ", delta_X "
+              << format_number_short(b.delta_min) << ", mean NN " << format_number_short(b.delta_mean) << "\n";
+  }
+  if (!s) throw user_error("cannot write " + a.out + "/bands.txt");
+}
 
 void run(const Args& a) {
   const SiteTable table = read_sites(a.points, 2);
@@ -26,21 +84,37 @@ void run(const Args& a) {
       throw user_error(table.where(i) + ": point outside the unit square [0,1)^2");
   std::filesystem::create_directories(a.out);
   const auto nn = pdm::nearest_neighbour_stats(p, a.torus);
-  {
-    std::ofstream s(a.out + "/stats.txt");
-    s.precision(17);
-    s << "n " << p.size() << "\nperiodic " << (a.torus ? 1 : 0) << "\nd_hex " << nn.d_hex << "\nd_min "
-      << nn.min_distance << "\nd_mean " << nn.mean_distance << "\ndelta_min " << nn.delta_min << "\ndelta_mean "
-      << nn.delta_mean << "\n";
-    if (!s) throw user_error("cannot write " + a.out + "/stats.txt");
-  }
+  const auto valence = point_valences(p, a.torus);
+  std::map<pdm::Index, pdm::Index> histogram;
+  for (pdm::Index v : valence) ++histogram[v];
+  const double six = pdm::share_of(valence, 6);
+  std::ofstream stats(a.out + "/stats.txt");
+  stats.precision(17);
+  stats << "n " << p.size() << "\nperiodic " << (a.torus ? 1 : 0) << "\nd_hex " << nn.d_hex << "\nd_min "
+        << nn.min_distance << "\nd_mean " << nn.mean_distance << "\ndelta_min " << nn.delta_min << "\ndelta_mean "
+        << nn.delta_mean << "\nvalence6_share " << six << "\n";
   std::cout << "n " << p.size() << "  delta_X " << format_number_short(nn.delta_min) << "  mean NN/d_hex "
-            << format_number_short(nn.delta_mean) << "\n";
+            << format_number_short(nn.delta_mean) << "  valence-6 share " << format_number_short(six)
+            << "\nvalences";
+  for (const auto& [v, count] : histogram) {
+    stats << "valence_" << v << ' ' << count << '\n';
+    std::cout << "  " << v << ": " << count;
+  }
+  std::cout << "\n";
+  if (!a.density.empty()) write_bands(a, p, valence);
+  if (!stats) throw user_error("cannot write " + a.out + "/stats.txt");
   if (!a.torus) return;  // spectra are for periodic sets
   const int K = a.max_frequency > 0 ? a.max_frequency
                                     : std::min(256, int(std::ceil(4 * std::sqrt(double(p.size())))));
   const auto P = pdm::periodogram(p, K);
   const auto r = pdm::radial_spectrum(P);
+  const auto peak = pdm::spectrum_peak(P, r);
+  stats << "peak_frequency " << peak.frequency << "\npeak_power " << peak.power << "\nlow_frequency_power "
+        << peak.low_frequency_power << '\n';
+  if (!stats) throw user_error("cannot write " + a.out + "/stats.txt");
+  std::cout << "radial peak " << format_number_short(peak.power) << " at |k| " << peak.frequency
+            << "  low-frequency power (|k| < " << format_number_short(peak.frequency / 2) << ") "
+            << format_number_short(peak.low_frequency_power) << "\n";
   {
     std::ofstream s(a.out + "/radial_spectrum.txt");
     s.precision(10);
@@ -83,7 +157,13 @@ const Command reg{"analyze", [](CLI::App& app) {
   sub->add_option("POINTS", a->points, "points, one `x y` per line (or - for stdin)")->required();
   sub->add_flag("--torus", a->torus, "periodic set on the unit torus: periodic distances and spectra");
   sub->add_option("--max-frequency", a->max_frequency, "periodogram over k in [-K, K]^2 (default 4 sqrt(N), at most 256)");
-  sub->add_option("--out", a->out, "output folder: stats.txt, radial_spectrum.txt, periodogram.txt and PNG plots")
+  sub->add_option("--density", a->density,
+                  "statistics inside density bands for a set sampled from this density (as in `pdm bluenoise "
+                  "--density`: ramp[:P], gaussian[:S] or an image, dark is dense, on the unit square)");
+  sub->add_option("--bands", a->bands, "number of density bands of equal point count")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--out", a->out, "output folder: stats.txt, radial_spectrum.txt, periodogram.txt, bands.txt (with --density) and PNG plots")
       ->required();
   sub->callback([a] { run(*a); });
 }};

@@ -23,37 +23,6 @@ struct Args {
   bool quiet = false;
 };
 
-/// ramp[:P]: ρ = t^P with t the position along the first axis in [0, 1];
-/// gaussian[:S]: ρ = exp(-|x - centre|² / (2 S²)), S relative to the domain size.
-template <int D>
-std::optional<std::function<double(const pdm::Vec<D>&)>> named_function(const std::string& spec,
-                                                                        const pdm::Vec<D>& lo, const pdm::Vec<D>& hi) {
-  auto parameter = [&](const std::string& name, double fallback) {
-    if (spec.size() == name.size()) return fallback;
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(spec.substr(name.size() + 1), &used);
-      if (used + name.size() + 1 != spec.size() || !std::isfinite(v)) throw std::invalid_argument("");
-      return v;
-    } catch (const std::exception&) {
-      throw user_error("--density " + spec + ": expected " + name + " or " + name + ":NUMBER");
-    }
-  };
-  if (spec == "ramp" || spec.rfind("ramp:", 0) == 0) {
-    const double p = parameter("ramp", 2);
-    if (!(p >= 0)) throw user_error("--density " + spec + ": the ramp exponent must be non-negative");
-    return [=](const pdm::Vec<D>& x) { return std::pow((x[0] - lo[0]) / (hi[0] - lo[0]), p); };
-  }
-  if (spec == "gaussian" || spec.rfind("gaussian:", 0) == 0) {
-    const double s = parameter("gaussian", 0.2);
-    if (!(s > 0)) throw user_error("--density " + spec + ": the width must be positive");
-    const pdm::Vec<D> c = (lo + hi) / 2;
-    const double size = (hi - lo).maxCoeff();
-    return [=](const pdm::Vec<D>& x) { return std::exp(-(x - c).squaredNorm() / (2 * s * s * size * size)); };
-  }
-  return std::nullopt;
-}
-
 template <int D>
 void write_points(const std::string& path, const pdm::PointList<D>& q) {
   OutputFile out(path);
@@ -69,8 +38,7 @@ template <int D>
 void run(const Args& a) {
   const std::string dspec = a.domain == "torus" ? "torus:1" : a.domain;
   std::optional<pdm::ImageDensity> image;
-  const bool named = a.density == "uniform" || a.density.rfind("ramp", 0) == 0 || a.density.rfind("gaussian", 0) == 0;
-  if (!named) {
+  if (!is_named_density(a.density)) {
     if constexpr (D != 2) throw user_error("--density " + a.density + ": image densities exist only with --dim 2");
     image = load_density_image(DensityArgs{a.density, true, false});
   }

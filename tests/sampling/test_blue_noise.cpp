@@ -33,13 +33,14 @@ TEST(BlueNoise, PeriodicUniform1024HasBlueNoiseStatistics) {
   pdm::PowerDiagram<2> vor(pdm::PeriodicBox<2>(), r.points);
   std::map<pdm::Index, int> valence;
   for (pdm::Index i = 0; i < vor.size(); ++i) ++valence[vor.neighbour_count(i)];
-  EXPECT_LT(valence[6], 0.75 * 1024) << "valence-6 cells: " << valence[6];
+  // BNOT's own sets: valence-6 shares 0.627-0.663; the goal bounds every seed at 0.72.
+  EXPECT_LE(valence[6], 0.72 * 1024) << "valence-6 cells: " << valence[6];
   std::vector<double> T(pd.size());
   for (pdm::Index i = 0; i < pd.size(); ++i) T[i] = pd.second_moment(i);
   const auto scores = pdm::regularity_scores(pd, std::span<const double>(T));
   const double m = 1.0 / 1024;
   pdm::Index below = 0;
-  for (double s : scores) below += s < 0.25e-3 * m * m;
+  for (double s : scores) below += s < 0.25 * m * m / 1024;  // τ = c m s² / n, s² = m
   EXPECT_EQ(below, 0) << "aliased points left";
   // Spectrum: no low-frequency energy (blue), white-ish tail.
   const auto spectrum = pdm::radial_spectrum(pdm::periodogram(r.points, 96));

@@ -3,7 +3,9 @@
 #include <numbers>
 #include <random>
 
+#include "pdm/power/power_diagram.hpp"
 #include "pdm/sampling/point_set_analysis.hpp"
+#include "pdm/sampling/regularity.hpp"
 
 namespace {
 
@@ -126,4 +128,68 @@ TEST(PointSetAnalysis, RejectsBadInput) {
   EXPECT_THROW(pdm::nearest_neighbour_stats(pdm::PointList<2>{{0.5, 0.5}}), pdm::invalid_input);
   EXPECT_THROW(pdm::periodogram(pdm::PointList<2>{}, 4), pdm::invalid_input);
   EXPECT_THROW(pdm::periodogram(pdm::PointList<2>{{0.1, 0.1}}, 0), pdm::invalid_input);
+}
+
+namespace {
+
+// A staggered lattice of R rows of M points; R = 30, M = 26 is within 0.04%
+// of hexagonal (row spacing 1/30 against the hexagon's √3/2 · 1/26).
+pdm::PointList<2> staggered(int M, int R, bool stagger) {
+  pdm::PointList<2> q;
+  for (int r = 0; r < R; ++r)
+    for (int c = 0; c < M; ++c) q.push_back({(c + (stagger ? 0.5 * (r % 2) : 0.0) + 0.25) / M, (r + 0.5) / R});
+  return q;
+}
+
+}  // namespace
+
+TEST(PointSetAnalysis, HexagonalLatticeStatistics) {
+  const int M = 26, R = 30;
+  const auto q = staggered(M, R, true);
+  const auto nn = pdm::nearest_neighbour_stats(q, true);
+  // Nearest distance from the geometry: min(1/M, |(1/(2M), 1/R)|).
+  const double d = std::min(1.0 / M, std::hypot(0.5 / M, 1.0 / R));
+  EXPECT_NEAR(nn.delta_min, d / std::sqrt(2 / (std::sqrt(3.0) * M * R)), 1e-12);
+  EXPECT_NEAR(nn.delta_min, 1.0, 1e-3);
+  EXPECT_NEAR(nn.delta_mean, nn.delta_min, 1e-12);
+  const auto v = pdm::valences(pdm::PowerDiagram<2>(pdm::PeriodicBox<2>(), q));
+  EXPECT_EQ(pdm::share_of(v, 6), 1.0);
+  // A square lattice: cocircular sites, zero-length facets not counted.
+  const auto sq = pdm::valences(pdm::PowerDiagram<2>(pdm::PeriodicBox<2>(), staggered(20, 20, false)));
+  EXPECT_EQ(pdm::share_of(sq, 4), 1.0);
+}
+
+TEST(PointSetAnalysis, SpectrumPeakAndLowFrequencies) {
+  // A lattice's periodogram is N on its reciprocal lattice and 0 elsewhere:
+  // for the 20 x 20 square grid the first peak is at |k| = 20 (power N over
+  // the annulus' 4 lattice points of its members), nothing below.
+  const auto q = staggered(20, 20, false);
+  const auto P = pdm::periodogram(q, 30);
+  const auto r = pdm::radial_spectrum(P);
+  const auto peak = pdm::spectrum_peak(P, r);
+  EXPECT_EQ(peak.frequency, 20);
+  EXPECT_LT(peak.low_frequency_power, 1e-20);
+  EXPECT_GT(peak.low_frequencies, 0);
+  // White noise: E P(k) = 1 at every k ≠ 0.
+  const auto w = white_noise(2000, 5);
+  const auto Pw = pdm::periodogram(w, 40);
+  const auto pw = pdm::spectrum_peak(Pw, pdm::radial_spectrum(Pw));
+  EXPECT_NEAR(pw.low_frequency_power, 1.0, 0.2);
+}
+
+TEST(PointSetAnalysis, BandStatistics) {
+  const std::vector<double> key{0.4, 0.1, 0.3, 0.2};
+  const std::vector<pdm::Index> valence{6, 5, 6, 7};
+  const std::vector<double> nn{0.9, 0.7, 0.8, 1.0};
+  const auto b = pdm::band_statistics(key, valence, nn, 2);
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_EQ(b[0].lower, 0.1);
+  EXPECT_EQ(b[0].upper, 0.2);
+  EXPECT_EQ(b[0].valence6_share, 0.0);
+  EXPECT_NEAR(b[0].delta_mean, 0.85, 1e-15);
+  EXPECT_EQ(b[0].delta_min, 0.7);
+  EXPECT_EQ(b[1].valence6_share, 1.0);
+  EXPECT_EQ(b[1].delta_min, 0.8);
+  EXPECT_THROW(pdm::band_statistics(key, valence, nn, 5), pdm::invalid_input);
+  EXPECT_THROW(pdm::band_statistics(key, std::span<const pdm::Index>(valence).first(2), nn, 2), pdm::invalid_input);
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "pdm/density/uniform.hpp"
@@ -88,4 +89,28 @@ TEST(InitialPoints, FollowTheDensityAndAreReproducible) {
   };
   EXPECT_THROW(pdm::initial_points<2>(dom, Zero{}, 10, 1), pdm::invalid_input);
   EXPECT_THROW(pdm::initial_points<2>(dom, Ramp{}, 0, 1), pdm::invalid_input);
+}
+
+TEST(Regularity, ThresholdsInTheAuthorsUnits) {
+  // ρ = 1 on the unit torus: τ = 0.25 m³ (the authors' r_i / m < 0.25 m²);
+  // ρ = 4: m is 4 times larger, s² 4 times smaller, so τ_i = 0.25 m s² / n.
+  pdm::AnyDomain<2> dom = pdm::PeriodicBox<2>();
+  const auto q = pdm::initial_points<2>(dom, pdm::Uniform{}, 200, 3);
+  pdm::PowerDiagram<2> pd(pdm::PeriodicBox<2>(), q);
+  const double m = 1.0 / 200;
+  for (double t : pdm::regularity_thresholds(pd, pdm::Uniform{}, m, 0.25)) EXPECT_NEAR(t, 0.25 * m * m * m, 1e-20);
+  struct Four {
+    double value(const pdm::Vec<2>&) const { return 4; }
+  };
+  const double m4 = 4.0 / 200, s2 = m4 / 4;
+  for (double t : pdm::regularity_thresholds(pd, Four{}, m4, 0.25)) EXPECT_NEAR(t, 0.25 * m4 * s2 / 200, 1e-20);
+  // The per-site overload agrees with the scalar one.
+  std::vector<double> T(pd.size());
+  for (pdm::Index i = 0; i < pd.size(); ++i) T[i] = pd.second_moment(i);
+  const auto r = pdm::regularity_scores(pd, std::span<const double>(T));
+  std::vector<double> median(r);
+  std::nth_element(median.begin(), median.begin() + 100, median.end());
+  const std::vector<double> tau(pd.size(), median[100]);
+  EXPECT_EQ(pdm::aliased_sites(pd, std::span<const double>(r), std::span<const double>(tau)),
+            pdm::aliased_sites(pd, std::span<const double>(r), median[100]));
 }

@@ -13,15 +13,18 @@
 //               0.1 / √n, so that the test's second moments are those of
 //               accurate capacities (with the 2-norm alone it misses aliased
 //               points: 789 valence-6 cells of 1024 were left once);
-//   Lloyd       ‖∇_q F^ρ‖ <= 0.02 √n m h, then gradient descent to 0.01 √n m h
+//   Lloyd       ‖∇_q F^ρ‖ <= 0.03 √n m h, then gradient descent to 0.015 √n m h
 //               (for ρ = 1 in 2D, √n m h = √(n m³)). The thesis writes 0.2 and
 //               0.1, reports ~5 Lloyd + ~10 descent steps and δ_X ∈ [0.71, 0.76];
 //               with these units a capacity-constrained random start meets 0.2
 //               after one Lloyd step and 0.1 after two or three, leaving
-//               δ_X ≈ 0.57–0.64 for 1024 points (measured). Ten times tighter
-//               reproduces the thesis' behaviour: ~16 Lloyd + ~8 descent steps,
-//               δ_X ∈ [0.78, 0.82] over seeds 3–7 (tests/sampling);
-//   regularity  r_i < τ = regularity_threshold · m² (see regularity.hpp);
+//               δ_X ≈ 0.57–0.64 for 1024 points (measured). 0.02 and 0.01
+//               went too deep: hexagonal patches (valence-6 share 0.72, radial
+//               peak 4.8 over seeds 1–12 at 1024 points, BNOT's sets 0.63–0.66
+//               and 3.6–4.1); 0.03 and 0.015 stop at BNOT's shallower extrema
+//               (0.66, 3.9, δ_X ∈ [0.77, 0.81]; docs/benchmarks.md, BNOT);
+//   regularity  r_i < τ_i = regularity_threshold · m s_i² / n, the authors'
+//               normalization of the thesis' τ = 0.25 m² (see regularity.hpp);
 //   end         one more capacity solve to final_tolerance (max relative).
 // Jitter (3.4.6): each aliased point and its neighbours move by a Gaussian of
 // standard deviation jitter · s_i, at most s_i, with s_i = (m / ρ(q_i))^{1/D}
@@ -53,9 +56,9 @@ struct BlueNoiseProgress {
 struct BlueNoiseOptions {
   std::uint64_t seed = 1;
   double capacity_tolerance = 0.1;    ///< inner solves: ‖∇_w F‖₂ <= this · m (Algorithm 1)
-  double lloyd_tolerance = 0.02;      ///< Lloyd until ‖∇_q F‖ <= this · √n m h
-  double gradient_tolerance = 0.01;   ///< gradient descent until <= this · √n m h
-  double regularity_threshold = 0.25e-3;  ///< τ / m²
+  double lloyd_tolerance = 0.03;      ///< Lloyd until ‖∇_q F‖ <= this · √n m h
+  double gradient_tolerance = 0.015;  ///< gradient descent until <= this · √n m h
+  double regularity_threshold = 0.25;  ///< c in τ_i = c m s_i² / n (regularity.hpp; thesis: τ = 0.25 m²)
   double jitter = 1.0 / 3;            ///< Gaussian deviation, in local spacings
   double relocate_fraction = 0.01;
   int max_restarts = 6;
@@ -100,7 +103,6 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
   const double total_mass = measure(pd, density, MeasureParts::mass).total_mass();
   if (!(total_mass > 0)) throw invalid_input("blue_noise: the density has no mass over the domain");
   const double m = total_mass / double(n);
-  const double tau = o.regularity_threshold * m * m;
 
   CentroidalOptions co;
   co.method = CentroidalMethod::schedule;
@@ -148,7 +150,8 @@ BlueNoiseResult<D> blue_noise(PowerDiagram<D, Traits>& pd, const Rho& density, c
     count(sr);
     // Regularity detection (3.4.6) on the local transport costs T_i.
     const auto scores = regularity_scores(pd, std::span<const double>(capacity.measures.second_moment));
-    const auto aliased = aliased_sites(pd, std::span<const double>(scores), tau);
+    const auto tau = regularity_thresholds(pd, density, m, o.regularity_threshold);
+    const auto aliased = aliased_sites(pd, std::span<const double>(scores), std::span<const double>(tau));
     result.aliased_per_round.push_back(Index(aliased.size()));
     if (o.progress)
       o.progress({round + 1, result.position_steps, cr.gradient_history.empty() ? 0.0 : cr.gradient_history.back(),

@@ -7,7 +7,13 @@
 //   anisotropy  10 log10( s^2(f) / P_r(f)^2 ), s^2 the variance on the annulus
 //               (0 dB for white noise, whose P is exponentially distributed),
 //   δ_X = d_min / d_hex and δ̄_X = mean nearest-neighbour distance / d_hex,
-//   with d_hex = sqrt(2 / (sqrt(3) N)) the spacing of a hexagonal lattice.
+//   with d_hex = sqrt(2 / (sqrt(3) N)) the spacing of a hexagonal lattice,
+//   spectral peak  the largest annulus mean of P_r and the mean power of the
+//               frequencies below half the peak's radius (blue noise: ≈ 0),
+//   density bands  the points split by the density at them into bands of
+//               equal count, with each band's valence-6 share and distances in
+//               units of the local hexagonal spacing d_hex √(M / (|Ω| ρ(x)))
+//               (M = ∫ρ), for non-uniform densities.
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -106,9 +112,9 @@ struct NearestNeighbourStats {
   double delta_mean = 0;    ///< δ̄_X
 };
 
-/// Nearest-neighbour distances on the unit torus (periodic = true) or in the
-/// unit square, with a uniform bucket grid (expected O(N)).
-inline NearestNeighbourStats nearest_neighbour_stats(std::span<const Vec<2>> points, bool periodic = true) {
+/// Nearest-neighbour distance of every point, on the unit torus (periodic =
+/// true) or in the unit square, with a uniform bucket grid (expected O(N)).
+inline std::vector<double> nearest_neighbour_distances(std::span<const Vec<2>> points, bool periodic = true) {
   check_unit_torus_points(points);
   const std::size_t N = points.size();
   if (N < 2) throw invalid_input("nearest-neighbour statistics need at least 2 points");
@@ -145,15 +151,99 @@ inline NearestNeighbourStats nearest_neighbour_stats(std::span<const Vec<2>> poi
     }
     nn[j] = std::sqrt(best);
   });
+  return nn;
+}
+
+/// d_hex = sqrt(2 / (sqrt(3) N)): the spacing of a hexagonal lattice of N
+/// points in the unit square.
+inline double hexagonal_spacing(std::size_t N) { return std::sqrt(2 / (std::sqrt(3.0) * double(N))); }
+
+inline NearestNeighbourStats nearest_neighbour_stats(std::span<const Vec<2>> points, bool periodic = true) {
+  const auto nn = nearest_neighbour_distances(points, periodic);
   NearestNeighbourStats s;
-  s.d_hex = std::sqrt(2 / (std::sqrt(3.0) * double(N)));
+  s.d_hex = hexagonal_spacing(points.size());
   s.min_distance = *std::min_element(nn.begin(), nn.end());
   double total = 0;
   for (double d : nn) total += d;  // fixed order: independent of threads
-  s.mean_distance = total / double(N);
+  s.mean_distance = total / double(points.size());
   s.delta_min = s.min_distance / s.d_hex;
   s.delta_mean = s.mean_distance / s.d_hex;
   return s;
+}
+
+struct SpectrumPeak {
+  double frequency = 0;            ///< |k| of the annulus with the largest mean power
+  double power = 0;                ///< that mean power (radial peak)
+  double low_frequency_power = 0;  ///< mean P(k) over 0 < |k| < frequency / 2
+  int low_frequencies = 0;         ///< how many k that mean is over
+};
+
+/// The radial spectrum's peak and the power below half its frequency.
+inline SpectrumPeak spectrum_peak(const Periodogram& P, const RadialSpectrum& r) {
+  if (r.power.empty()) throw invalid_input("spectrum_peak: the radial spectrum is empty");
+  const auto top = std::max_element(r.power.begin(), r.power.end()) - r.power.begin();
+  SpectrumPeak s;
+  s.frequency = r.frequency[std::size_t(top)];
+  s.power = r.power[std::size_t(top)];
+  const double cut2 = s.frequency * s.frequency / 4;
+  double sum = 0;
+  for (int ky = -P.K; ky <= P.K; ++ky)
+    for (int kx = -P.K; kx <= P.K; ++kx) {
+      const double k2 = double(kx * kx + ky * ky);
+      if (k2 == 0 || !(k2 < cut2)) continue;
+      sum += P.at(kx, ky);
+      ++s.low_frequencies;
+    }
+  s.low_frequency_power = s.low_frequencies ? sum / s.low_frequencies : 0;
+  return s;
+}
+
+/// Share of the values equal to `v` (the valence-6 share of a valence list).
+inline double share_of(std::span<const Index> values, Index v) {
+  if (values.empty()) return 0;
+  return double(std::count(values.begin(), values.end(), v)) / double(values.size());
+}
+
+struct BandStatistics {
+  double lower = 0, upper = 0;  ///< range of the key (density) in the band
+  Index count = 0;
+  double valence6_share = 0;
+  double delta_min = 0;   ///< min over the band of nn / local spacing
+  double delta_mean = 0;  ///< mean over the band of nn / local spacing
+};
+
+/// Points sorted by `key` (the density at them) into `bands` bands of equal
+/// count; per band, the valence-6 share and the nearest-neighbour distance in
+/// units of the local spacing (`normalized_nn[i]` = nn_i / local d_hex).
+inline std::vector<BandStatistics> band_statistics(std::span<const double> key, std::span<const Index> valence,
+                                                   std::span<const double> normalized_nn, int bands) {
+  const std::size_t N = key.size();
+  if (valence.size() != N || normalized_nn.size() != N)
+    throw invalid_input("band_statistics: " + std::to_string(N) + " keys, " + std::to_string(valence.size()) +
+                        " valences, " + std::to_string(normalized_nn.size()) + " distances");
+  if (bands < 1 || std::size_t(bands) > N)
+    throw invalid_input("band_statistics: " + std::to_string(bands) + " bands for " + std::to_string(N) + " points");
+  std::vector<std::size_t> order(N);
+  for (std::size_t i = 0; i < N; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  std::vector<BandStatistics> out(static_cast<std::size_t>(bands));
+  for (int b = 0; b < bands; ++b) {
+    const std::size_t lo = N * std::size_t(b) / std::size_t(bands), hi = N * std::size_t(b + 1) / std::size_t(bands);
+    auto& s = out[std::size_t(b)];
+    s.lower = key[order[lo]];
+    s.upper = key[order[hi - 1]];
+    s.count = Index(hi - lo);
+    s.delta_min = std::numeric_limits<double>::infinity();
+    double six = 0, total = 0;
+    for (std::size_t k = lo; k < hi; ++k) {
+      six += valence[order[k]] == 6;
+      total += normalized_nn[order[k]];
+      s.delta_min = std::min(s.delta_min, normalized_nn[order[k]]);
+    }
+    s.valence6_share = six / double(hi - lo);
+    s.delta_mean = total / double(hi - lo);
+  }
+  return out;
 }
 
 }  // namespace pdm

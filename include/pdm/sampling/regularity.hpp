@@ -4,15 +4,24 @@
 // deviation of the local transport costs T_i = ∫_{V_i} ρ|x - q_i|² over its
 // neighbours,
 //   r_i = 1/|N_i| Σ_{j ∈ N_i} |T_i - T_j|,
-// and the region around i is *aliased* when r_i < τ. The thesis states
-// τ = 0.25 m². Read literally that flags every point of every configuration:
-// a capacity-constrained cell of a uniform density has T_i = G_i m² with a
-// normalised second moment G_i ≈ 0.160 (hexagon) to 0.19, so |T_i - T_j|
-// stays far below 0.25 m². Measured on 1024 capacity-constrained Lloyd
-// points in the unit torus (tests/sampling), r_i/m² has quantiles
-// 1.7e-4 (min), 3.3e-4 (1%), 1.5e-3 (median), 6.6e-3 (max), while a lattice
-// scores ~1e-15. We read the threshold in units of 10⁻³ m²: the default is
-// τ = 0.25e-3 m² (BlueNoiseOptions::regularity_threshold, in units of m²).
+// and the region around i is *aliased* when r_i < τ.
+//
+// The threshold's units. The thesis states τ = 0.25 m². Its authors' code
+// (periodic unit square, ρ = 1, so m = 1/n) divides the score by m before
+// comparing, r_i / m < 0.25 m², i.e. r_i < 0.25 m³: in the natural unit of a
+// transport cost, m h² (= m² there, h the spacing), the test reads
+//   r_i / (m h²) < 0.25 / n.
+// A capacity-constrained cell has T_i ≈ 0.16 m h² (hexagon) to 0.19 m h², so
+// at n = 1024 a point is aliased when its neighbours' costs differ from its
+// own by less than 0.15% of a cell's on average; a hexagonal lattice scores
+// ~1e-15, capacity-constrained Lloyd points 1.7e-4 (min) to 6.6e-3 (max) at
+// n = 1024 (tests/sampling). Read as r_i < 0.25 m², the literal text would
+// flag every point of every configuration. For any density and domain,
+// regularity_thresholds() takes h² = s_i² with s_i = (m / ρ(q_i))^{1/D} the
+// local spacing: τ_i = c m s_i² / n with c = 0.25 (scale-free: multiplying ρ
+// or the domain's size changes r_i and τ_i alike), which is the authors'
+// test exactly for ρ = 1 on the unit square.
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -38,6 +47,51 @@ std::vector<typename C::Scalar> regularity_scores(const C& c, std::span<const ty
   }
   for (Index i = 0; i < n; ++i) sum[i] = count[i] ? sum[i] / Scalar(count[i]) : Scalar(0);
   return sum;
+}
+
+/// Valence of every site: its neighbours across facets longer than 1e-9 of
+/// the mean facet (a lattice's zero-length facets of cocircular sites, as in a
+/// square grid, do not count). For an unweighted diagram these are the
+/// Delaunay valences the blue-noise literature colours cells by (Fig. 3.3).
+template <Complex C>
+std::vector<Index> valences(const C& c) {
+  using Scalar = typename C::Scalar;
+  Scalar total = 0;
+  Index facets = 0;
+  for (const auto& f : c.facets())
+    if (f.area > 0 && f.i != f.j) total += f.area, ++facets;
+  const Scalar floor = facets ? Scalar(1e-9) * total / Scalar(facets) : Scalar(0);
+  std::vector<Index> valence(c.size(), 0);
+  for (const auto& f : c.facets())
+    if (f.area > floor && f.i != f.j) ++valence[f.i], ++valence[f.j];
+  return valence;
+}
+
+/// τ_i = c m s_i² / n with s_i = (m / ρ(q_i))^{1/D} (see the header comment;
+/// c = 0.25 in the thesis); a site where ρ vanishes takes the mean spacing.
+template <class C, class Rho>
+std::vector<typename C::Scalar> regularity_thresholds(const C& c, const Rho& density, double m, double factor) {
+  using Scalar = typename C::Scalar;
+  constexpr int D = C::dimension;
+  const Index n = c.size();
+  const double h_mean = std::pow(c.domain_volume() / double(n), 1.0 / D);
+  std::vector<Scalar> tau(n);
+  for (Index i = 0; i < n; ++i) {
+    const double rho = double(density.value(c.site(i)));
+    const double s = rho > 0 ? std::pow(m / rho, 1.0 / D) : h_mean;
+    tau[i] = Scalar(factor * m * s * s / double(n));
+  }
+  return tau;
+}
+
+/// Sites with r_i < tau_i (hidden sites excluded).
+template <Complex C>
+std::vector<Index> aliased_sites(const C& c, std::span<const typename C::Scalar> scores,
+                                 std::span<const typename C::Scalar> tau) {
+  std::vector<Index> out;
+  for (Index i = 0; i < c.size(); ++i)
+    if (!c.is_hidden(i) && scores[i] < tau[i]) out.push_back(i);
+  return out;
 }
 
 /// Sites with r_i < tau (hidden sites excluded).
