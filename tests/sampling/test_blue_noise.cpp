@@ -5,6 +5,7 @@
 #include "pdm/density/function.hpp"
 #include "pdm/sampling/blue_noise.hpp"
 #include "pdm/sampling/point_set_analysis.hpp"
+#include "pdm/sampling/regularity.hpp"
 
 namespace {
 
@@ -57,10 +58,10 @@ TEST(BlueNoise, PeriodicUniform1024HasBlueNoiseStatistics) {
 TEST(BlueNoise, RegularityIsTestedOnAccurateCapacities) {
   // The inner solves stop at Algorithm 1's ‖V - m‖₂ <= 0.1 m; each round's
   // regularity test must still see max_i |V_i - m| / m <= 0.1 / √n (with the
-  // 2-norm alone, aliased points went undetected). Seed 3 takes several rounds.
+  // 2-norm alone, aliased points went undetected). Seed 40 takes two rounds.
   std::vector<pdm::BlueNoiseProgress> rounds;
   pdm::BlueNoiseOptions o;
-  o.seed = 3;
+  o.seed = 40;
   o.progress = [&](const pdm::BlueNoiseProgress& p) { rounds.push_back(p); };
   const auto r = pdm::blue_noise<2>(pdm::AnyDomain<2>(pdm::PeriodicBox<2>()), pdm::Uniform{}, 1024, o);
   ASSERT_EQ(int(rounds.size()), r.rounds);
@@ -70,6 +71,29 @@ TEST(BlueNoise, RegularityIsTestedOnAccurateCapacities) {
     EXPECT_LE(p.capacity_error, 0.1 / 32) << "round " << p.round;
     EXPECT_EQ(p.aliased, r.aliased_per_round[std::size_t(p.round - 1)]);
   }
+}
+
+TEST(BlueNoise, RegularityStatisticsOfBNOT) {
+  // Issue 29's goal on seeds 1-4 (1024 points, periodic): BNOT's three sets
+  // have valence-6 shares 0.627-0.663 and mean nn 0.894-0.898; every seed's
+  // share at most 0.72, their mean at most 0.68, δ_X within [0.72, 0.85];
+  // the radial peak's mean below pdm's crystallizing 4.81 of before.
+  double six = 0, peak = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const auto r = torus_1024(seed);
+    const auto v = pdm::valences(pdm::PowerDiagram<2>(pdm::PeriodicBox<2>(), r.points));
+    const double share = pdm::share_of(v, 6);
+    EXPECT_LE(share, 0.72) << "seed " << seed;
+    six += share / 4;
+    const auto nn = pdm::nearest_neighbour_stats(r.points, true);
+    EXPECT_GE(nn.delta_min, 0.72) << "seed " << seed;
+    EXPECT_LE(nn.delta_min, 0.85) << "seed " << seed;
+    EXPECT_NEAR(nn.delta_mean, 0.896, 0.01) << "seed " << seed;
+    const auto P = pdm::periodogram(r.points, 64);
+    peak += pdm::spectrum_peak(P, pdm::radial_spectrum(P)).power / 4;
+  }
+  EXPECT_LE(six, 0.68);
+  EXPECT_LT(peak, 4.81);
 }
 
 TEST(BlueNoise, DeterministicForASeed) {
