@@ -22,7 +22,7 @@
 //               went too deep: hexagonal patches (valence-6 share 0.72, radial
 //               peak 4.8 over seeds 1–12 at 1024 points, BNOT's sets 0.63–0.66
 //               and 3.6–4.1); 0.03 and 0.015 stop at BNOT's shallower extrema
-//               (0.66, 3.9, δ_X ∈ [0.77, 0.81]; docs/benchmarks.md, BNOT);
+//               (0.66, 3.9, δ_X ∈ [0.76, 0.81]; docs/benchmarks.md, BNOT);
 //   regularity  r_i < τ_i = regularity_threshold · m s_i² / n, the authors'
 //               normalization of the thesis' τ = 0.25 m² (see regularity.hpp);
 //   end         one more capacity solve to final_tolerance (max relative).
