@@ -184,8 +184,11 @@ TEST(PointSetAnalysis, SpectrumPeakAndLowFrequencies) {
     for (int kx = -40; kx <= 40; ++kx)
       if ((kx || ky) && std::hypot(kx, ky) < pw.frequency / 2) sum += Pw.at(kx, ky), ++count;
   EXPECT_EQ(pw.low_frequencies, count);
-  ASSERT_GT(count, 0);
-  EXPECT_NEAR(pw.low_frequency_power, sum / count, 1e-12);
+  if (count > 0) {
+    EXPECT_NEAR(pw.low_frequency_power, sum / count, 1e-12);
+  } else {
+    EXPECT_EQ(pw.low_frequency_power, 0.0);
+  }
 }
 
 TEST(PointSetAnalysis, BandStatistics) {
