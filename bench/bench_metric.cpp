@@ -18,6 +18,7 @@
 #include "pdm/metric/angles_areas.hpp"
 #include "pdm/metric/inversive.hpp"
 #include "pdm/metric/stars_angles.hpp"
+#include "pdm/surface/grid_faces.hpp"
 
 namespace {
 
@@ -37,17 +38,7 @@ pdm::SurfaceMesh<> grid(int n, double jitter = 0.15, unsigned seed = 1) {
     }
   std::vector<std::array<Index, 3>> f;
   f.reserve(2 * std::size_t(n - 1) * (n - 1));
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const Index a = Index(j) * n + i, b = a + 1, c = a + n + 1, d = a + n;
-      if ((i + j) % 2 == 0) {
-        f.push_back({a, b, c});
-        f.push_back({a, c, d});
-      } else {
-        f.push_back({a, b, d});
-        f.push_back({b, c, d});
-      }
-    }
+  pdm::split_grid_quads(f, n - 1, n - 1, [n](int i, int j) { return Index(j) * n + i; });
   return pdm::SurfaceMesh<>(std::move(p), std::move(f));
 }
 

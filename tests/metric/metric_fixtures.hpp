@@ -29,7 +29,7 @@ inline pdm::SurfaceMesh<> torus_mesh(int nu, int nv, double R = 1, double r = 0.
     }
   Faces f;
   auto id = [&](int i, int j) { return Index(((j + nv) % nv) * nu + (i + nu) % nu); };
-  split_quads(f, nu, nv, id);
+  pdm::split_grid_quads(f, nu, nv, id);
   return pdm::SurfaceMesh<>(std::move(p), std::move(f));
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pdm/surface/grid_faces.hpp"
 #include "pdm/surface/surface_mesh.hpp"
 
 namespace pdm_test {
@@ -19,23 +20,6 @@ namespace pdm_test {
 using pdm::Index;
 using V3 = pdm::Vec<3>;
 using Faces = std::vector<std::array<Index, 3>>;
-
-/// The quads (i, j)-(i+1, j+1), 0 <= i < nx, 0 <= j < ny, of vertices id(i, j),
-/// each split into two counter-clockwise triangles along alternating diagonals.
-template <class Id>
-void split_quads(Faces& f, int nx, int ny, Id&& id) {
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
-      if ((i + j) % 2 == 0) {
-        f.push_back({a, b, c});
-        f.push_back({a, c, d});
-      } else {
-        f.push_back({a, b, d});
-        f.push_back({b, c, d});
-      }
-    }
-}
 
 /// (nx+1) x (ny+1) grid of [0,1]^2 (z = 0), alternating diagonals, interior
 /// vertices jittered by up to `jitter` cells.
@@ -51,7 +35,7 @@ inline pdm::SurfaceMesh<> grid_mesh(int nx, int ny, double jitter = 0, unsigned 
     }
   Faces f;
   auto id = [&](int i, int j) { return Index(j * (nx + 1) + i); };
-  split_quads(f, nx, ny, id);
+  pdm::split_grid_quads(f, nx, ny, id);
   for (const auto& t : f) {  // a valid planar embedding: no folded triangle
     const V3 n = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
     if (!(n[2] > 0)) throw std::runtime_error("grid_mesh: jitter folds a triangle; use a smaller jitter");
