@@ -72,7 +72,7 @@ void run(const Args& a) {
       rad.push_back(radius);
     }
     auto paint = [&](cairo_t* cr) { paint_dots(cr, x, y, rad); };
-    if (!a.svg.empty()) render_to_file(a.svg, true, w * unit, h * unit, 1, paint);
+    if (!a.svg.empty()) write_dots_svg(a.svg, w * unit, h * unit, x, y, rad);
     if (!a.png.empty()) render_to_file(a.png, false, w * unit, h * unit, 2, paint);
   } else if (!a.svg.empty() || !a.png.empty()) {
     throw user_error("--svg/--png draw 2D point sets only");

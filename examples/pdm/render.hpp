@@ -1,10 +1,14 @@
 #ifndef PDM_EXAMPLES_PDM_RENDER_HPP
 #define PDM_EXAMPLES_PDM_RENDER_HPP
-// Cairo drawing shared by the sampling subcommands: dots (stipples, point
-// sets) to SVG or PNG, and simple line plots for `pdm analyze`.
+// Drawing shared by the sampling subcommands: dots (stipples, point sets) as
+// SVG <circle> elements written as text (one element per dot, for editors and
+// pen-plotter drivers) or to PNG with Cairo, and simple line plots for
+// `pdm analyze`.
 #include <cairo-svg.h>
 #include <cairo.h>
 
+#include <cstdio>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
@@ -47,6 +51,33 @@ inline void paint_dots(cairo_t* cr, const std::vector<double>& x, const std::vec
     cairo_arc(cr, x[k], y[k], r[k], 0, 2 * M_PI);
   }
   cairo_fill(cr);
+}
+
+/// An SVG of black discs at (x, y) (user units, y down) with radii r, one
+/// `<circle cx cy r>` element each, in the given order (a plotter draws them
+/// in document order), on a white width x height page.
+inline void write_dots_svg(const std::string& path, double width, double height, const std::vector<double>& x,
+                           const std::vector<double>& y, const std::vector<double>& r) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw user_error("cannot create picture " + path);
+  char buf[160];
+  auto number = [&](double v) {
+    std::snprintf(buf, sizeof buf, "%.4f", v);  // to 1e-4 user units, trailing zeros dropped
+    std::string s = buf;
+    s.erase(s.find_last_not_of('0') + 1);
+    if (s.back() == '.') s.pop_back();
+    return s == "-0" ? std::string("0") : s;
+  };
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << number(width) << "\" height=\""
+      << number(height) << "\" viewBox=\"0 0 " << number(width) << ' ' << number(height) << "\">\n"
+      << "<rect width=\"" << number(width) << "\" height=\"" << number(height) << "\" fill=\"white\"/>\n"
+      << "<g fill=\"black\" stroke=\"none\">\n";
+  for (std::size_t k = 0; k < x.size(); ++k)
+    out << "<circle cx=\"" << number(x[k]) << "\" cy=\"" << number(y[k]) << "\" r=\"" << number(r[k]) << "\"/>\n";
+  out << "</g>\n</svg>\n";
+  out.close();
+  if (!out) throw user_error("cannot write picture " + path);
 }
 
 /// A line plot of y(x) with axes, ticks and a title, on a 640 x 400 canvas.
