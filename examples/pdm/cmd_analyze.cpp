@@ -4,6 +4,7 @@
 // density bands), as text and PNG plots, for comparison with PSA and UTK.
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <map>
 
 #include "render.hpp"
@@ -25,10 +26,15 @@ struct Args {
 };
 
 /// Delaunay valences of the points (periodic on the torus; in the square a
-/// boundary cell counts only its neighbours inside).
-std::vector<pdm::Index> point_valences(const pdm::PointList<2>& p, bool torus) {
-  if (torus) return pdm::valences(pdm::PowerDiagram<2>(pdm::PeriodicBox<2>(), p));
-  return pdm::valences(pdm::PowerDiagram<2>(pdm::Box<2>(), p));
+/// boundary cell counts only its neighbours inside, and `boundary` marks it).
+std::vector<pdm::Index> point_valences(const pdm::PointList<2>& p, bool torus, std::vector<char>& boundary) {
+  if (torus) {
+    boundary.assign(p.size(), 0);
+    return pdm::valences(pdm::PowerDiagram<2>(pdm::PeriodicBox<2>(), p));
+  }
+  const pdm::PowerDiagram<2> pd(pdm::Box<2>(), p);
+  boundary = pdm::meets_boundary(pd);
+  return pdm::valences(pd);
 }
 
 /// ∫ρ over the unit square (midpoint rule, 1024² cells).
@@ -41,7 +47,8 @@ double unit_square_mass(const std::function<double(const pdm::Vec<2>&)>& rho) {
 }
 
 /// Statistics inside density bands: nearest distances in units of the local
-/// hexagonal spacing d_hex √(M / ρ(q_i)) (M = ∫ρ, |Ω| = 1).
+/// hexagonal spacing d_hex √(M / ρ(q_i)) (M = ∫ρ, |Ω| = 1); valence shares
+/// of the cells inside the square (a negative valence leaves a cell out).
 void write_bands(const Args& a, const pdm::PointList<2>& p, std::span<const pdm::Index> valence) {
   const auto rho = unit_square_density(a.density);
   const double M = unit_square_mass(rho);
@@ -63,13 +70,14 @@ void write_bands(const Args& a, const pdm::PointList<2>& p, std::span<const pdm:
   const auto bands = pdm::band_statistics(key, val, normalized, a.bands);
   std::ofstream s(a.out + "/bands.txt");
   s << "# density bands of equal count: rho_min rho_max points valence6_share delta_min delta_mean "
-       "(distances / local d_hex)\n";
+       "(distances / local d_hex; valence6_share of the cells not on the square's boundary)\n";
   std::cout << "density bands (" << a.density << ", " << p.size() - key.size() << " points at zero density left out):\n";
   for (const auto& b : bands) {
     s << b.lower << ' ' << b.upper << ' ' << b.count << ' ' << b.valence6_share << ' ' << b.delta_min << ' '
       << b.delta_mean << '\n';
     std::cout << "  rho " << format_number_short(b.lower) << ".." << format_number_short(b.upper) << ": "
-              << b.count << " points, valence-6 share " << format_number_short(b.valence6_share) << ", delta_X "
+              << b.count << " points, valence-6 share " << format_number_short(b.valence6_share)
+              << (a.torus ? "" : " (" + std::to_string(b.valence_count) + " off the boundary)") << ", delta_X "
               << format_number_short(b.delta_min) << ", mean NN " << format_number_short(b.delta_mean) << "\n";
   }
   if (!s) throw user_error("cannot write " + a.out + "/bands.txt");
@@ -84,24 +92,36 @@ void run(const Args& a) {
       throw user_error(table.where(i) + ": point outside the unit square [0,1)^2");
   std::filesystem::create_directories(a.out);
   const auto nn = pdm::nearest_neighbour_stats(p, a.torus);
-  const auto valence = point_valences(p, a.torus);
+  std::vector<char> boundary;
+  const auto valence = point_valences(p, a.torus, boundary);
   std::map<pdm::Index, pdm::Index> histogram;
   for (pdm::Index v : valence) ++histogram[v];
   const double six = pdm::share_of(valence, 6);
+  // In the square: the share among the cells off its boundary as well.
+  std::vector<pdm::Index> inside_valence(valence);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (boundary[i]) inside_valence[i] = -1;
   std::ofstream stats(a.out + "/stats.txt");
   stats.precision(17);
   stats << "n " << p.size() << "\nperiodic " << (a.torus ? 1 : 0) << "\nd_hex " << nn.d_hex << "\nd_min "
         << nn.min_distance << "\nd_mean " << nn.mean_distance << "\ndelta_min " << nn.delta_min << "\ndelta_mean "
         << nn.delta_mean << "\nvalence6_share " << six << "\n";
   std::cout << "n " << p.size() << "  delta_X " << format_number_short(nn.delta_min) << "  mean NN/d_hex "
-            << format_number_short(nn.delta_mean) << "  valence-6 share " << format_number_short(six)
-            << "\nvalences";
+            << format_number_short(nn.delta_mean) << "  valence-6 share " << format_number_short(six);
+  if (!a.torus) {
+    const auto inside = pdm::Index(std::count(boundary.begin(), boundary.end(), 0));
+    const auto six_inside = std::count(inside_valence.begin(), inside_valence.end(), 6);
+    const double share = inside ? double(six_inside) / double(inside) : 0;
+    stats << "interior_cells " << inside << "\nvalence6_share_interior " << share << "\n";
+    std::cout << " (" << format_number_short(share) << " of the " << inside << " cells off the boundary)";
+  }
+  std::cout << "\nvalences";
   for (const auto& [v, count] : histogram) {
     stats << "valence_" << v << ' ' << count << '\n';
     std::cout << "  " << v << ": " << count;
   }
   std::cout << "\n";
-  if (!a.density.empty()) write_bands(a, p, valence);
+  if (!a.density.empty()) write_bands(a, p, inside_valence);
   if (!stats) throw user_error("cannot write " + a.out + "/stats.txt");
   if (!a.torus) return;  // spectra are for periodic sets
   const int K = a.max_frequency > 0 ? a.max_frequency

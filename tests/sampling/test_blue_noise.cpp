@@ -96,6 +96,41 @@ TEST(BlueNoise, RegularityStatisticsOfBNOT) {
   EXPECT_LT(peak, 4.81);
 }
 
+TEST(BlueNoise, RampBandsHaveTheStatisticsOfUniformBlueNoise) {
+  // ρ = x² on the unit square, 4096 points in four bands of 1024 by the
+  // density at them (BNOT's sets have 1024 points): inside each band, the
+  // statistics goal of the uniform case, with distances in units of the local
+  // hexagonal spacing d_hex √(M / ρ) (M = ∫ρ = 1/3) and valences of the cells
+  // off the square's boundary. The lowest band (ρ < 0.4, x < 0.63) is left
+  // out: there ρ falls to 0 and changes by a large factor over one local
+  // spacing, so a local spacing does not describe a neighbourhood.
+  auto rho = [](const pdm::Vec<2>& x) { return x[0] * x[0]; };
+  pdm::BlueNoiseOptions o;
+  o.seed = 1;
+  const auto r = pdm::blue_noise<2>(pdm::AnyDomain<2>(pdm::Box<2>()), pdm::function_density<2>(rho), 4096, o);
+  ASSERT_LE(r.max_relative_error, 1e-9);
+  const pdm::PowerDiagram<2> vor(pdm::Box<2>(), r.points);
+  auto valence = pdm::valences(vor);
+  const auto boundary = pdm::meets_boundary(vor);
+  for (std::size_t i = 0; i < valence.size(); ++i)
+    if (boundary[i]) valence[i] = -1;
+  const auto nn = pdm::nearest_neighbour_distances(r.points, false);
+  std::vector<double> key, normalized;
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    key.push_back(rho(r.points[i]));
+    normalized.push_back(nn[i] / (pdm::hexagonal_spacing(4096) * std::sqrt(1.0 / 3 / key.back())));
+  }
+  const auto bands = pdm::band_statistics(key, valence, normalized, 4);
+  for (std::size_t b = 1; b < 4; ++b) {
+    SCOPED_TRACE("band " + std::to_string(b + 1));
+    EXPECT_GT(bands[b].valence_count, bands[b].count / 2);  // most cells are off the boundary
+    EXPECT_LE(bands[b].valence6_share, 0.72);
+    EXPECT_GE(bands[b].delta_min, 0.72);
+    EXPECT_LE(bands[b].delta_min, 0.85);
+    EXPECT_NEAR(bands[b].delta_mean, 0.896, 0.01);
+  }
+}
+
 TEST(BlueNoise, DeterministicForASeed) {
   const auto a = torus_1024(11), b = torus_1024(11);
   ASSERT_EQ(a.points.size(), b.points.size());

@@ -161,6 +161,20 @@ TEST(PointSetAnalysis, HexagonalLatticeStatistics) {
   EXPECT_EQ(pdm::share_of(sq, 4), 1.0);
 }
 
+TEST(PointSetAnalysis, BoundaryCellsOfAClippedDiagram) {
+  // A 10 x 10 grid of cell centres in the unit square: the 36 cells of the
+  // outer ring meet the boundary, the 64 inside do not; on the torus none does.
+  pdm::PointList<2> q;
+  for (int r = 0; r < 10; ++r)
+    for (int c = 0; c < 10; ++c) q.push_back({(c + 0.5) / 10, (r + 0.5) / 10});
+  const auto box = pdm::meets_boundary(pdm::PowerDiagram<2>(pdm::Box<2>(), q));
+  for (int r = 0; r < 10; ++r)
+    for (int c = 0; c < 10; ++c)
+      EXPECT_EQ(bool(box[std::size_t(10 * r + c)]), r == 0 || r == 9 || c == 0 || c == 9) << r << " " << c;
+  const auto torus = pdm::meets_boundary(pdm::PowerDiagram<2>(pdm::PeriodicBox<2>(), q));
+  EXPECT_EQ(std::count(torus.begin(), torus.end(), 1), 0);
+}
+
 TEST(PointSetAnalysis, SpectrumPeakAndLowFrequencies) {
   // A lattice's periodogram is N on its reciprocal lattice and 0 elsewhere:
   // for the 20 x 20 square grid the first peak is at |k| = 20 (power N over
@@ -204,6 +218,15 @@ TEST(PointSetAnalysis, BandStatistics) {
   EXPECT_EQ(b[0].delta_min, 0.7);
   EXPECT_EQ(b[1].valence6_share, 1.0);
   EXPECT_EQ(b[1].delta_min, 0.8);
+  // A negative valence (a boundary cell) is left out of the share only.
+  const std::vector<pdm::Index> with_boundary{6, 5, -1, 7};
+  const auto c = pdm::band_statistics(key, with_boundary, nn, 2);
+  EXPECT_EQ(c[1].count, 2);
+  EXPECT_EQ(c[1].valence_count, 1);
+  EXPECT_EQ(c[1].valence6_share, 1.0);
+  EXPECT_EQ(c[1].delta_min, 0.8);
+  EXPECT_EQ(c[0].valence_count, 2);
+  EXPECT_EQ(c[0].valence6_share, 0.0);
   EXPECT_THROW(pdm::band_statistics(key, valence, nn, 5), pdm::invalid_input);
   EXPECT_THROW(pdm::band_statistics(key, std::span<const pdm::Index>(valence).first(2), nn, 2), pdm::invalid_input);
 }

@@ -13,7 +13,8 @@
 //   density bands  the points split by the density at them into bands of
 //               equal count, with each band's valence-6 share and distances in
 //               units of the local hexagonal spacing d_hex √(M / (|Ω| ρ(x)))
-//               (M = ∫ρ), for non-uniform densities.
+//               (M = ∫ρ), for non-uniform densities (cells on the boundary of
+//               the square left out of the valence share).
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -207,14 +208,17 @@ inline double share_of(std::span<const Index> values, Index v) {
 struct BandStatistics {
   double lower = 0, upper = 0;  ///< range of the key (density) in the band
   Index count = 0;
-  double valence6_share = 0;
+  Index valence_count = 0;      ///< points of the band with a valence (>= 0)
+  double valence6_share = 0;    ///< among those
   double delta_min = 0;   ///< min over the band of nn / local spacing
   double delta_mean = 0;  ///< mean over the band of nn / local spacing
 };
 
 /// Points sorted by `key` (the density at them) into `bands` bands of equal
 /// count; per band, the valence-6 share and the nearest-neighbour distance in
-/// units of the local spacing (`normalized_nn[i]` = nn_i / local d_hex).
+/// units of the local spacing (`normalized_nn[i]` = nn_i / local d_hex). A
+/// negative valence leaves the point out of the share (a cell on the domain's
+/// boundary, whose valence counts only its neighbours inside).
 inline std::vector<BandStatistics> band_statistics(std::span<const double> key, std::span<const Index> valence,
                                                    std::span<const double> normalized_nn, int bands) {
   const std::size_t N = key.size();
@@ -237,10 +241,11 @@ inline std::vector<BandStatistics> band_statistics(std::span<const double> key, 
     double six = 0, total = 0;
     for (std::size_t k = lo; k < hi; ++k) {
       six += valence[order[k]] == 6;
+      s.valence_count += valence[order[k]] >= 0;
       total += normalized_nn[order[k]];
       s.delta_min = std::min(s.delta_min, normalized_nn[order[k]]);
     }
-    s.valence6_share = six / double(hi - lo);
+    s.valence6_share = s.valence_count ? six / double(s.valence_count) : 0;
     s.delta_mean = total / double(hi - lo);
   }
   return out;

@@ -67,6 +67,30 @@ std::vector<Index> valences(const C& c) {
   return valence;
 }
 
+/// Cells that meet the domain's boundary: their facets do not close up,
+/// Σ_j A_ij (q_j + shift_ij - q_i) / l_ij ≠ 0 (divergence theorem; for a cell
+/// inside the domain the sum vanishes). Their valences count only the
+/// neighbours inside, so valence statistics of clipped diagrams leave them out.
+template <Complex C>
+std::vector<char> meets_boundary(const C& c) {
+  using Scalar = typename C::Scalar;
+  constexpr int D = C::dimension;
+  std::vector<Vec<D, Scalar>> closure(std::size_t(c.size()), Vec<D, Scalar>::Zero());
+  std::vector<Scalar> perimeter(std::size_t(c.size()), Scalar(0));
+  for (const auto& f : c.facets()) {
+    if (!(f.area > 0) || f.i == f.j || !(f.length > 0)) continue;
+    const Vec<D, Scalar> n = (c.site(f.j) + f.shift - c.site(f.i)) / f.length;
+    closure[std::size_t(f.i)] += f.area * n;
+    closure[std::size_t(f.j)] -= f.area * n;
+    perimeter[std::size_t(f.i)] += f.area;
+    perimeter[std::size_t(f.j)] += f.area;
+  }
+  std::vector<char> boundary(std::size_t(c.size()), 0);
+  for (std::size_t i = 0; i < boundary.size(); ++i)
+    boundary[i] = !(closure[i].norm() <= Scalar(1e-9) * perimeter[i]);
+  return boundary;
+}
+
 /// τ_i = c m s_i² / n with s_i = (m / ρ(q_i))^{1/D} (see the header comment;
 /// c = 0.25 in the thesis); a site where ρ vanishes takes the mean spacing.
 template <class C, class Rho>
