@@ -90,6 +90,54 @@ TEST(FluidPressure, SolvesTheDenseSystemOfEquation41) {
   EXPECT_GT(report.divergence_before, 0.1);
 }
 
+// The in-place assembly the solver uses, A = dt D diag(1/(ρV̄)) D^T column by
+// column, against the sparse products of pressure_matrix, in 2D and 3D and on
+// a torus (where a site may meet its own image): equal to rounding, exactly
+// symmetric, and bitwise the same on 1 and 2 threads.
+template <int D>
+void check_in_place_pressure_system(const pdm::AnyDomain<D>& domain, const pdm::PointList<D>& sites) {
+  const Index n = Index(sites.size());
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.5, 2.0);
+  std::vector<double> rho(n), volume(n), scale(n);
+  const double dt = 0.02;
+  pdm::PowerDiagram<D> pd(domain, sites);
+  for (Index i = 0; i < n; ++i) rho[i] = u(rng), volume[i] = pd.volume(i), scale[i] = dt / (rho[i] * volume[i]);
+  const auto div = pdm::divergence(pd);
+  const auto grad = pdm::detail::gradient_from_divergence<D, double>(div, n, [&](Index i) { return volume[i]; }, {});
+  const Eigen::MatrixXd reference = Eigen::MatrixXd(pdm::pressure_matrix<D>(div, grad, rho, dt));
+  pdm::SparseMatrix<double> one, two;
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    pdm::detail::assemble_pressure_system<D>(div, grad, scale, one);
+  }
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    pdm::detail::assemble_pressure_system<D>(div, grad, scale, two);
+  }
+  const Eigen::MatrixXd a = Eigen::MatrixXd(one);
+  ASSERT_GT(reference.norm(), 0);
+  EXPECT_LT((a - reference).norm(), 1e-14 * reference.norm());
+  EXPECT_EQ((a - a.transpose()).norm(), 0.0) << "not symmetric bit for bit";
+  ASSERT_EQ(one.nonZeros(), two.nonZeros());
+  EXPECT_TRUE(std::equal(one.valuePtr(), one.valuePtr() + one.nonZeros(), two.valuePtr()));
+  EXPECT_TRUE(std::equal(one.innerIndexPtr(), one.innerIndexPtr() + one.nonZeros(), two.innerIndexPtr()));
+}
+
+TEST(FluidPressure, InPlaceAssemblyIsPressureMatrix) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  pdm::PointList<2> s2(3000), tiny(3);
+  for (auto& q : s2) q = P2(u(rng), u(rng));
+  for (auto& q : tiny) q = P2(u(rng), u(rng));
+  pdm::PointList<3> s3(800);
+  for (auto& q : s3) q = pdm::Vec<3>(u(rng), u(rng), u(rng));
+  check_in_place_pressure_system<2>(pdm::Box<2>(), s2);
+  check_in_place_pressure_system<2>(pdm::PeriodicBox<2>(), s2);
+  check_in_place_pressure_system<2>(pdm::PeriodicBox<2>(), tiny);
+  check_in_place_pressure_system<3>(pdm::Box<3>(), s3);
+}
+
 // Lines 3-4 make D v vanish on the diagram of the projection, every step
 // (a user force with divergence keeps D v before the projection away from 0).
 TEST(FluidPressure, ProjectionRemovesTheDivergence) {

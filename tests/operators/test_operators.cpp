@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <tbb/global_control.h>
 
 #include "pdm/density/uniform.hpp"
 #include "pdm/operators/operators.hpp"
@@ -438,4 +439,53 @@ TEST(Laplacian, TripletsAndTheNewtonAssemblerAgree) {
   EXPECT_NEAR(l(1, 1), 2, 1e-14);
   EXPECT_NEAR(l(0, 1), -2, 1e-14);
   EXPECT_NEAR(l(1, 0), -2, 1e-14);
+}
+
+// The block-by-block assembly of D against (2.9) read facet by facet into
+// triplets (summed by Eigen), with and without a Dirichlet mask, in 2D, 3D
+// and on a torus where sites meet their own images; bitwise the same on 1
+// and 2 threads.
+template <int D>
+void expect_divergence_is_the_facet_sum(const pdm::PowerDiagram<D>& pd) {
+  const Index n = pd.size();
+  std::vector<char> mask(n, 0);
+  for (Index i = 0; i < n; i += 7) mask[i] = 1;
+  for (const bool masked : {false, true}) {
+    std::vector<Eigen::Triplet<double>> t;
+    for (const auto& f : pd.facets()) {
+      if (f.area == 0) continue;
+      const double c = f.area / f.length;
+      const pdm::Vec<D> ri = c * (pd.site(f.i) - f.centroid), rj = c * (pd.site(f.j) + f.shift - f.centroid);
+      for (int k = 0; k < D; ++k) {
+        if (!masked || !mask[f.j]) t.emplace_back(f.i, f.j * D + k, rj[k]), t.emplace_back(f.j, f.j * D + k, -rj[k]);
+        if (!masked || !mask[f.i]) t.emplace_back(f.j, f.i * D + k, ri[k]), t.emplace_back(f.i, f.i * D + k, -ri[k]);
+      }
+    }
+    pdm::SparseMatrix<double> reference(n, n * D);
+    reference.setFromTriplets(t.begin(), t.end());
+    pdm::OperatorOptions o;
+    if (masked) o.dirichlet = mask;
+    pdm::SparseMatrix<double> one, two;
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      one = pdm::divergence(pd, o);
+    }
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+      two = pdm::divergence(pd, o);
+    }
+    ASSERT_GT(reference.norm(), 0);
+    EXPECT_LE(pdm::SparseMatrix<double>(one - reference).norm(), 1e-15 * reference.norm()) << "masked " << masked;
+    ASSERT_EQ(one.nonZeros(), two.nonZeros());
+    EXPECT_TRUE(std::equal(one.valuePtr(), one.valuePtr() + one.nonZeros(), two.valuePtr()));
+    EXPECT_TRUE(std::equal(one.innerIndexPtr(), one.innerIndexPtr() + one.nonZeros(), two.innerIndexPtr()));
+  }
+}
+
+TEST(Divergence, BlockAssemblyIsTheFacetSumOf29) {
+  expect_divergence_is_the_facet_sum(
+      pdm::PowerDiagram<2>(pdm::Box<2>(), pdm_test::random_sites<2>(3000, 8), pdm_test::random_weights(3000, 1e-5, 9)));
+  expect_divergence_is_the_facet_sum(pdm::PowerDiagram<2>(pdm::PeriodicBox<2>(), pdm_test::random_sites<2>(2000, 10)));
+  expect_divergence_is_the_facet_sum(pdm::PowerDiagram<2>(pdm::PeriodicBox<2>(), pdm_test::random_sites<2>(3, 7, 0, 1, 0.05)));
+  expect_divergence_is_the_facet_sum(pdm::PowerDiagram<3>(pdm::Box<3>(), pdm_test::random_sites<3>(1000, 11)));
 }

@@ -227,19 +227,16 @@ void assemble_laplacian(SparseMatrix<Scalar>& l, Index n, const FacetView<D, Sca
   apply_dirichlet_square(l, mask);
 }
 
-/// Adds the D x D block (or row) `block` at (row, col*D).
-template <int D, class Scalar>
-void add_row(std::vector<Eigen::Triplet<Scalar>>& t, Index row, Index col, const Vec<D, Scalar>& r,
-             std::span<const char> mask) {
-  if (masked(mask, col)) return;
-  for (int k = 0; k < D; ++k)
-    if (r[k] != 0) t.emplace_back(row, col * D + k, r[k]);
-}
-
-/// Rows of the divergence (2.9), one facet at a time, from both sides: with
+/// The divergence (2.9), one facet at a time, from both sides: with
 /// c = A/l and q_j' = q_j + shift (b in i's frame),
 ///   D_ij += c (q_j' - b)^T, D_ii -= c (q_i - b)^T,
 ///   D_ji += c (q_i - b)^T,  D_jj -= c (q_j' - b)^T.
+/// Assembled column block by column block: block s (the D columns of v_s)
+/// holds, for every facet of s, r = c (q_s - b) at the row of the other site
+/// and -r summed at row s. The facets are bucketed by site in facet order and
+/// each block is sorted and merged on its own (in parallel), so sums run in
+/// facet order whatever the thread count; entries that are exactly zero are
+/// not stored.
 template <Complex C>
 SparseMatrix<typename C::Scalar> assemble_divergence(const C& c, const FacetView<C::dimension, typename C::Scalar>& v,
                                                      std::span<const char> mask) {
@@ -247,8 +244,19 @@ SparseMatrix<typename C::Scalar> assemble_divergence(const C& c, const FacetView
   using Scalar = typename C::Scalar;
   using Point = Vec<D, Scalar>;
   check_mask(mask, c.size());
-  std::vector<Eigen::Triplet<Scalar>> t;
-  t.reserve(4 * D * v.facets.size());
+  const Index n = c.size();
+  struct Entry {
+    Index row;
+    Point r;
+  };
+  // Bucket s: one slot for row s, then one per facet of s (the other site's row).
+  std::vector<Index> first(std::size_t(n) + 1, 0);
+  for (std::size_t k = 0; k < v.facets.size(); ++k)
+    if (v.area(k) != 0) ++first[std::size_t(v.facets[k].i) + 1], ++first[std::size_t(v.facets[k].j) + 1];
+  for (Index s = 0; s < n; ++s) first[std::size_t(s) + 1] += first[std::size_t(s)] + 1;
+  std::vector<Entry> entry(static_cast<std::size_t>(first[std::size_t(n)]));
+  std::vector<Index> next(first.begin(), first.end() - 1);
+  for (Index s = 0; s < n; ++s) entry[std::size_t(next[std::size_t(s)]++)] = {s, Point::Zero()};
   for (std::size_t k = 0; k < v.facets.size(); ++k) {
     const auto& f = v.facets[k];
     const Scalar a = v.area(k);
@@ -256,14 +264,47 @@ SparseMatrix<typename C::Scalar> assemble_divergence(const C& c, const FacetView
     const Scalar w = a / f.length;
     const Point& b = v.center(k);
     const Point ri = w * (Point(c.site(f.i)) - b), rj = w * (Point(c.site(f.j)) + f.shift - b);
-    add_row<D, Scalar>(t, f.i, f.j, rj, mask);
-    add_row<D, Scalar>(t, f.i, f.i, Point(-ri), mask);
-    add_row<D, Scalar>(t, f.j, f.i, ri, mask);
-    add_row<D, Scalar>(t, f.j, f.j, Point(-rj), mask);
+    entry[std::size_t(next[std::size_t(f.i)]++)] = {f.j, ri};  // D_ji += r_i (block i, row j)
+    entry[std::size_t(next[std::size_t(f.j)]++)] = {f.i, rj};  // D_ij += r_j (block j, row i)
   }
-  SparseMatrix<Scalar> d(c.size(), c.size() * D);
-  d.setFromTriplets(t.begin(), t.end());
-  return d;
+  // Per block: the diagonal -Σ r in facet order, rows sorted (stably, so that
+  // two facets between the same sites, periodic images, add in facet order),
+  // duplicates merged; then the non-zeros per column.
+  std::vector<Index> size(std::size_t(n), 0), column_count(std::size_t(n) * D + 1, 0);
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 1024), [&](const tbb::blocked_range<Index>& range) {
+    for (Index s = range.begin(); s < range.end(); ++s) {
+      Entry* e = entry.data() + first[std::size_t(s)];
+      const Index m = first[std::size_t(s) + 1] - first[std::size_t(s)];
+      for (Index k = 1; k < m; ++k) e[0].r -= e[k].r;
+      std::stable_sort(e, e + m, [](const Entry& x, const Entry& y) { return x.row < y.row; });
+      Index kept = 0;
+      for (Index k = 0; k < m; ++k)
+        if (kept > 0 && e[kept - 1].row == e[k].row)
+          e[kept - 1].r += e[k].r;
+        else
+          e[kept++] = e[k];
+      size[std::size_t(s)] = kept;
+      if (masked(mask, s)) continue;
+      for (Index k = 0; k < kept; ++k)
+        for (int d = 0; d < D; ++d) column_count[std::size_t(s * D + d) + 1] += e[k].r[d] != 0;
+    }
+  });
+  for (std::size_t col = 0; col < std::size_t(n) * D; ++col) column_count[col + 1] += column_count[col];
+  SparseMatrix<Scalar> out(n, n * D);
+  out.resizeNonZeros(column_count.back());
+  std::copy(column_count.begin(), column_count.end(), out.outerIndexPtr());
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, 1024), [&](const tbb::blocked_range<Index>& range) {
+    for (Index s = range.begin(); s < range.end(); ++s) {
+      if (masked(mask, s)) continue;
+      const Entry* e = entry.data() + first[std::size_t(s)];
+      for (int d = 0; d < D; ++d) {
+        Index at = column_count[std::size_t(s * D + d)];
+        for (Index k = 0; k < size[std::size_t(s)]; ++k)
+          if (e[k].r[d] != 0) out.innerIndexPtr()[at] = int(e[k].row), out.valuePtr()[at++] = e[k].r[d];
+      }
+    }
+  });
+  return out;
 }
 
 /// Cross-product matrix: a × v = X(a) v (2D: a scalar, X is 1 x 2).

@@ -8,6 +8,9 @@
 #include <string>
 #include <variant>
 
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include "pdm/density/uniform.hpp"
 
 namespace pdm {
@@ -70,6 +73,60 @@ Vec<D> keep_inside(const AnyDomain<D>& domain, const std::vector<HalfSpace<D>>& 
         }
       },
       domain);
+}
+
+/// The matrix of (4.1) negated, assembled in place (storage kept):
+/// A_lj = Σ_c s_c Σ_k D_{l,ck} D_{j,ck} with s_c = dt/(ρ_c V̄_c), i.e.
+/// dt D diag(1/(ρV̄)) D^T. Column j gathers, for every ck that D couples to j
+/// (the pattern of column j of `gradient`, i.e. row j of D), column ck of D
+/// times D_{j,ck} s_c, in a thread-private dense accumulator. Each term is
+/// (D_lck D_jck) s_c, summed in increasing ck in both A_lj and A_jl: A is
+/// symmetric bit for bit, and the columns are independent of each other, so
+/// the result does not depend on the thread count. Equal to pressure_matrix
+/// (which forms the sparse products) up to rounding.
+template <int D>
+void assemble_pressure_system(const SparseMatrix<double>& divergence, const SparseMatrix<double>& gradient,
+                              std::span<const double> scale, SparseMatrix<double>& out) {
+  const Index n = divergence.rows();
+  constexpr Index block = 512;
+  const Index blocks = (n + block - 1) / block;
+  struct Scratch {
+    std::vector<double> sum;
+    std::vector<Index> stamp, rows;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  std::vector<std::vector<std::pair<int, double>>> entries(static_cast<std::size_t>(blocks));
+  std::vector<Index> count(std::size_t(n) + 1, 0);
+  tbb::parallel_for(Index(0), blocks, [&](Index b) {
+    Scratch& s = scratch.local();
+    if (Index(s.sum.size()) != n) s.sum.assign(std::size_t(n), 0.0), s.stamp.assign(std::size_t(n), -1);
+    auto& out_block = entries[std::size_t(b)];
+    for (Index j = b * block; j < std::min(n, (b + 1) * block); ++j) {
+      s.rows.clear();
+      for (SparseMatrix<double>::InnerIterator g(gradient, j); g; ++g) {  // ck with D_{j,ck} ≠ 0, increasing
+        const Index ck = g.row(), c = ck / D;
+        double djc = 0;
+        for (SparseMatrix<double>::InnerIterator d(divergence, ck); d; ++d)
+          if (d.row() == j) djc = d.value();
+        for (SparseMatrix<double>::InnerIterator d(divergence, ck); d; ++d) {
+          const Index l = d.row();
+          if (s.stamp[std::size_t(l)] != j) s.stamp[std::size_t(l)] = j, s.sum[std::size_t(l)] = 0, s.rows.push_back(l);
+          s.sum[std::size_t(l)] += (d.value() * djc) * scale[std::size_t(c)];
+        }
+      }
+      std::sort(s.rows.begin(), s.rows.end());
+      for (Index l : s.rows) out_block.emplace_back(int(l), s.sum[std::size_t(l)]);
+      count[std::size_t(j) + 1] = Index(s.rows.size());
+    }
+  });
+  for (Index j = 0; j < n; ++j) count[std::size_t(j) + 1] += count[std::size_t(j)];
+  out.resize(n, n);
+  out.resizeNonZeros(count[std::size_t(n)]);
+  for (Index j = 0; j <= n; ++j) out.outerIndexPtr()[j] = int(count[std::size_t(j)]);
+  tbb::parallel_for(Index(0), blocks, [&](Index b) {
+    std::size_t k = std::size_t(count[std::size_t(b * block)]);
+    for (const auto& [row, value] : entries[std::size_t(b)]) out.innerIndexPtr()[k] = row, out.valuePtr()[k++] = value;
+  });
 }
 
 }  // namespace detail
@@ -229,7 +286,10 @@ void FluidSolver<D>::compute_pressure(double dt, FluidStepReport<D>& report) {
   report.divergence_before = std::sqrt(before);
   const Index free = n - Index(std::count(fixed.begin(), fixed.end(), char(1)));
   if (free == 0) return;
-  const SparseMatrix<double> a = pressure_matrix<D>(divergence_, gradient_, p_.density, dt);
+  std::vector<double> scale(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i) scale[std::size_t(i)] = dt / (p_.density[i] * p_.target_volume[i]);
+  detail::assemble_pressure_system<D>(divergence_, gradient_, scale, pressure_system_);
+  const SparseMatrix<double>& a = pressure_system_;
   Eigen::Map<detail::FluidVector> p(p_.pressure.data(), n);
   // Residual of the last pressure: the correction δ solves A δ = -D v - A p,
   // with surface tension -D v - dt D diag(ρ)^-1 G_τ (4.4.4).
@@ -243,8 +303,14 @@ void FluidSolver<D>::compute_pressure(double dt, FluidStepReport<D>& report) {
   }
   for (Index i = 0; i < n; ++i)
     if (fixed[i]) rhs[i] = 0;
-  SparseMatrix<double> system = a;
-  detail::apply_dirichlet_square(system, std::span<const char>(fixed));
+  // The square system on the free particles: A itself (modified in place)
+  // when every particle is free, else a copy with identity rows (Dirichlet).
+  SparseMatrix<double> dirichlet_system;
+  if (free < n) {
+    dirichlet_system = a;
+    detail::apply_dirichlet_square(dirichlet_system, std::span<const char>(fixed));
+  }
+  SparseMatrix<double>& system = free < n ? dirichlet_system : pressure_system_;
   if (free == n) {  // Neumann everywhere: the constants are the kernel (gauge)
     rhs.array() -= rhs.mean();
     Index pin = 0;

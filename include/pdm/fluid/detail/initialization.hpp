@@ -21,6 +21,24 @@ template <int D>
 double domain_volume(const AnyDomain<D>& domain) {
   return std::visit([](const auto& d) { return double(d.volume()); }, domain);
 }
+/// The sites and weights of pd (and its cell volumes, when asked) numbered
+/// along pd.spatial_order(), a Morton curve: particles close in space are then
+/// close in memory, which the sparse operators and the pressure solve of every
+/// step need for cache locality.
+template <int D>
+struct SpatiallyOrdered {
+  PointList<D> sites;
+  std::vector<double> weights, volumes;
+};
+template <int D>
+SpatiallyOrdered<D> spatially_ordered(const PowerDiagram<D>& pd, bool with_volumes) {
+  SpatiallyOrdered<D> out;
+  for (const Index i : pd.spatial_order()) {
+    out.sites.push_back(pd.site(i)), out.weights.push_back(pd.weight(i));
+    if (with_volumes) out.volumes.push_back(pd.volume(i));
+  }
+  return out;
+}
 }  // namespace detail
 
 template <int D>
@@ -61,7 +79,8 @@ FluidParticles<D> particles_at(const AnyDomain<D>& domain, PointList<D> position
 
 /// Random sites, then `alternations` Lloyd steps each followed by a capacity
 /// solve to |Ω|/n (Algorithm 1's loop without regularity breaking; thesis
-/// 4.4.1: 5-10 alternations), and a final tight capacity solve.
+/// 4.4.1: 5-10 alternations), and a final tight capacity solve. The particles
+/// come in the diagram's spatial order (detail::spatially_ordered).
 template <int D>
 FluidParticles<D> centroidal_particles(const AnyDomain<D>& domain, Index n, const FluidFields<D>& fields,
                                        const FluidInitOptions& options) {
@@ -78,12 +97,12 @@ FluidParticles<D> centroidal_particles(const AnyDomain<D>& domain, Index n, cons
   CapacityOptions tight;
   tight.tolerance = options.capacity_tolerance;
   solve_equal_capacities(pd, Uniform{}, tight);
-  return particles_at<D>(domain, PointList<D>(pd.sites().begin(), pd.sites().end()), fields, {},
-                         std::vector<double>(pd.weights().begin(), pd.weights().end()));
+  auto ordered = detail::spatially_ordered<D>(pd, false);
+  return particles_at<D>(domain, std::move(ordered.sites), fields, {}, std::move(ordered.weights));
 }
 
 /// Blue noise of the sampling density (Algorithm 1); V̄_i the cell volumes of
-/// the sampling, so that m_i = ρ_i V̄_i follows it (4.4.7).
+/// the sampling, so that m_i = ρ_i V̄_i follows it (4.4.7); in spatial order.
 template <int D>
 FluidParticles<D> sampled_particles(const AnyDomain<D>& domain, Index n,
                                     const std::function<double(const Vec<D>&)>& sampling_density,
@@ -101,10 +120,9 @@ FluidParticles<D> sampled_particles(const AnyDomain<D>& domain, Index n,
   // 3D) does not let that error fall much below 1e-9.
   bo.final_tolerance = 1e-6;
   blue_noise(pd, rho, bo);
-  std::vector<double> volumes(n);
-  for (Index i = 0; i < n; ++i) volumes[i] = pd.volume(i);
-  return particles_at<D>(domain, PointList<D>(pd.sites().begin(), pd.sites().end()), fields, std::move(volumes),
-                         std::vector<double>(pd.weights().begin(), pd.weights().end()));
+  auto ordered = detail::spatially_ordered<D>(pd, true);
+  return particles_at<D>(domain, std::move(ordered.sites), fields, std::move(ordered.volumes),
+                         std::move(ordered.weights));
 }
 
 }  // namespace pdm
