@@ -155,7 +155,7 @@ class FluidSolver {
   SpdSolver<double> pressure_solver_;
   SparseMatrix<double> divergence_, gradient_;  // D and G of the current diagram
   SparseMatrix<double> pressure_system_;       // A = -dt D diag(ρ)^-1 G (4.1), storage kept across steps
-  SparseMatrix<double> laplacian_;              // Δ (2.17) of it, when viscosity or surface tension need it
+  SparseMatrix<double> laplacian_;              // Δ (2.17) of it for viscosity, tension and heat, storage kept
   Eigen::VectorXd tension_gradient_;            // G_τ of the pressure jumps τκ (4.4.4); empty: none
   double time_ = 0;
   int steps_ = 0;

@@ -203,7 +203,8 @@ FluidStepReport<D> FluidSolver<D>::step(double dt) {
   detail::FluidClock clock, total;
   divergence_ = divergence(diagram_);             // D (2.8) and G (2.15) of this diagram
   gradient_ = particle_gradient(divergence_);
-  if (options_.viscosity != 0 || options_.surface_tension != 0) laplacian_ = laplacian(diagram_);  // (2.17)
+  if (options_.viscosity != 0 || options_.surface_tension != 0)  // Δ (2.17), storage kept
+    detail::assemble_laplacian<D, double>(laplacian_, size(), detail::facet_view(diagram_), {});
   apply_external_forces(dt);                      // line 1
   r.seconds.forces = clock.lap();
   compute_pressure(dt, r);                        // line 2
@@ -416,7 +417,8 @@ template <int D>
 void FluidSolver<D>::diffuse_heat(double dt) {
   if (options_.diffusivity == 0) return;
   const Index n = size();
-  const detail::FluidVector lt = laplacian(diagram_) * Eigen::Map<const detail::FluidVector>(p_.temperature.data(), n);
+  detail::assemble_laplacian<D, double>(laplacian_, n, detail::facet_view(diagram_), {});  // of the new diagram
+  const detail::FluidVector lt = laplacian_ * Eigen::Map<const detail::FluidVector>(p_.temperature.data(), n);
   for (Index i = 0; i < n; ++i) p_.temperature[i] -= dt * options_.diffusivity * lt[i] / p_.target_volume[i];
 }
 
