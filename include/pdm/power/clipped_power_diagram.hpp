@@ -1,0 +1,535 @@
+#ifndef PDM_POWER_CLIPPED_POWER_DIAGRAM_HPP
+#define PDM_POWER_CLIPPED_POWER_DIAGRAM_HPP
+// ClippedPowerDiagram<3>: the power diagram of weighted sites in a 3D domain
+// (Box, ConvexPolytope, PeriodicBox) built cell by cell by clipping (the
+// construction of voro++, geogram and Ray et al. 2018), with the measures of
+// PowerDiagram<3> (detail::DiagramMeasures: V_i, b_i, ∫|x-q_i|², A_ij, b_ij,
+// l_ij, the boundary part V_i ∩ ∂Ω, neighbour counts, hidden sites). Models
+// MovableComplex and EmbeddedComplex, so the solvers (solve_capacities,
+// lloyd_step, measure) take it as they take PowerDiagram<3>.
+//
+// For each site i, independently (TBB over chunks of cells in grid order,
+// one clipping::ConvexCell per thread):
+//  1. the starting cell: the box, or the convex polytope (its bounding box,
+//     grown, clipped by its half-spaces), or on a torus the box q_i ± P/2 cut
+//     out by the bisectors of i's own periodic images;
+//  2. clipping by the power bisectors of the other sites (periodic images),
+//     nearest first, from the rings of clipping::SiteGrid, until the security
+//     radius below proves that no further site can cut the cell;
+//  3. the measures of the final polytope (fans of its faces from q_i).
+// Each cell's computation is sequential and depends on the input alone, so the
+// results are bitwise independent of the number of threads.
+//
+// Security radius (the restricted power diagrams of Basselin, Alonso, Ray,
+// Sokolov, Lefebvre, Lévy, "Restricted power diagrams on the GPU", Computer
+// Graphics Forum 40(2), 2021; geogram's ConvexCell): let the cell of i lie in
+// the ball B(q_i, R), and let every site not yet clipped be at distance
+// d >= d_min from q_i with weight <= W (the largest weight of all sites). For x
+// in the cell, |x - q_i|² - w_i <= R² - w_i, and |x - q_j| >= d - R >= 0 when
+// d >= R, so |x - q_j|² - w_j >= (d - R)² - W. Hence site j cannot cut the cell
+// (take power below i's anywhere on it) as soon as
+//     d_min >= R   and   (d_min - R)² >= R² - w_i + W,
+// i.e. d_min >= R + sqrt(max(0, R² - w_i + W)); with equal weights the familiar
+// d_min >= 2R. R is the largest corner distance in floating point, grown by
+// a relative 1e-9 (the one place where the construction trusts rounded
+// corners rather than exact predicates).
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "pdm/core/concepts.hpp"
+#include "pdm/core/errors.hpp"
+#include "pdm/domain/any_domain_fwd.hpp"
+#include "pdm/power/clipping/convex_cell.hpp"
+#include "pdm/power/clipping/site_grid.hpp"
+#include "pdm/power/detail/diagram_measures.hpp"
+
+namespace pdm {
+
+template <int D = 3>
+class ClippedPowerDiagram {
+  static_assert(D == 3, "ClippedPowerDiagram is the 3D clipping construction");
+
+ public:
+  static constexpr int dimension = D;
+  using Scalar = double;
+  using Point = Vec<3, double>;
+  using FacetType = Facet<3, double>;
+
+  template <class Dom>
+    requires DiagramDomain<Dom, 3>
+  ClippedPowerDiagram(const Dom& domain, std::span<const Point> sites, std::span<const Scalar> weights = {})
+      : domain_(domain) {
+    set_sites(sites);
+    if (!weights.empty()) set_weights(weights);
+    update();
+  }
+  template <class Dom>
+    requires DiagramDomain<Dom, 3>
+  ClippedPowerDiagram(const Dom& domain, const PointList<3, Scalar>& sites, const std::vector<Scalar>& weights = {})
+      : ClippedPowerDiagram(domain, std::span<const Point>(sites), std::span<const Scalar>(weights)) {}
+
+  // ---- Complex ------------------------------------------------------------
+  Index size() const { return Index(sites_.size()); }
+  const Point& site(Index i) const { return sites_[std::size_t(i)]; }
+  Scalar weight(Index i) const { return weights_[std::size_t(i)]; }
+  Scalar volume(Index i) const { return measures_.volume[std::size_t(i)]; }
+  bool is_hidden(Index i) const { return measures_.hidden[std::size_t(i)] != 0; }
+  /// Each facet once, from the site of smaller index (periodic self-facets:
+  /// the lexicographically positive shift); facets of zero area where a
+  /// bisector entered the cell and was later cut down to an edge may remain.
+  std::span<const FacetType> facets() const { return measures_.facets; }
+  // ---- EmbeddedComplex ----------------------------------------------------
+  const Point& centroid(Index i) const { return measures_.centroid[std::size_t(i)]; }
+  Scalar second_moment(Index i) const { return measures_.second_moment[std::size_t(i)]; }
+  Scalar boundary_area(Index i) const { return measures_.boundary_area[std::size_t(i)]; }
+  const Point& boundary_centroid(Index i) const { return measures_.boundary_centroid[std::size_t(i)]; }
+  const Point& boundary_normal_integral(Index i) const { return measures_.boundary_normal[std::size_t(i)]; }
+  Index neighbour_count(Index i) const { return measures_.neighbour_count[std::size_t(i)]; }
+
+  const AnyDomain<3>& domain() const { return domain_; }
+  Scalar domain_volume() const {
+    return std::visit([](const auto& d) { return Scalar(d.volume()); }, domain_);
+  }
+  std::span<const Point> sites() const { return sites_; }
+  std::span<const Scalar> weights() const { return weights_; }
+  std::span<const Scalar> volumes() const { return measures_.volume; }
+
+  // ---- MutableComplex / MovableComplex --------------------------------------
+  void set_weights(std::span<const Scalar> w) {
+    if (w.size() != sites_.size())
+      throw invalid_input("ClippedPowerDiagram: " + std::to_string(w.size()) + " weights for " +
+                          std::to_string(sites_.size()) + " sites");
+    for (std::size_t i = 0; i < w.size(); ++i)
+      if (!std::isfinite(w[i]))
+        throw invalid_input("ClippedPowerDiagram: weight " + std::to_string(i) + " is not finite");
+    weights_.assign(w.begin(), w.end());
+  }
+  void set_sites(std::span<const Point> q) {
+    if (q.empty()) throw invalid_input("ClippedPowerDiagram: no sites");
+    std::visit([&](const auto& d) { validate_sites(d, q); }, domain_);
+    sites_.assign(q.begin(), q.end());
+    if (weights_.size() != sites_.size()) weights_.assign(sites_.size(), Scalar(0));
+  }
+  /// Recomputes every cell and measure for the current sites and weights.
+  void update();
+
+  /// One cell with every face, as seen from its site (for tests and tools):
+  /// faces on bisectors (neighbour >= 0, with the periodic image) and on ∂Ω
+  /// (neighbour < 0), centroids absolute.
+  struct Face {
+    Index neighbour = -1;
+    std::array<std::int16_t, 3> image{0, 0, 0};
+    Scalar area = 0;
+    Point centroid = Point::Zero();
+  };
+  struct Cell {
+    bool hidden = true;
+    Scalar volume = 0, second_moment = 0;
+    Point centroid = Point::Zero();
+    std::vector<Face> faces;
+  };
+  Cell cell(Index i) const {
+    Scratch scratch;
+    Cell out;
+    build_cell(i, scratch);
+    out.hidden = scratch.cell.empty();
+    if (out.hidden) return out;
+    measure(scratch, [&](const clipping::CellPlane& p, Scalar area, const Point& moment) {
+      Face f;
+      f.neighbour = p.source.neighbour;
+      f.image = p.source.image;
+      f.area = area;
+      f.centroid = area != 0 ? Point(sites_[std::size_t(i)] + moment / area) : sites_[std::size_t(i)];
+      out.faces.push_back(f);
+    });
+    out.volume = scratch.volume;
+    out.second_moment = scratch.second_moment;
+    out.centroid = sites_[std::size_t(i)] + scratch.moment / scratch.volume;
+    return out;
+  }
+
+ private:
+  struct Candidate {
+    double d2;
+    Index slot;  // in grid_.entries()
+    std::array<std::int16_t, 3> image;
+  };
+  struct Scratch {
+    clipping::ConvexCell cell;
+    std::vector<Candidate> candidates;
+    std::vector<int> first_corner;
+    std::vector<Point> polygon;
+    std::vector<Scalar> face_areas;  // of the bisector faces, for the neighbour count
+    Scalar volume = 0, second_moment = 0;
+    Point moment = Point::Zero();
+  };
+
+  // ---- validation ------------------------------------------------------------
+  template <class Dom>
+  static void validate_sites(const Dom& d, std::span<const Point> q) {
+    std::vector<HalfSpace<3, Scalar>> planes;
+    if constexpr (!Dom::is_periodic) planes = d.halfspaces();
+    for (std::size_t i = 0; i < q.size(); ++i) switch (site_placement(d, planes, q[i])) {
+        case SitePlacement::inside:
+          break;
+        case SitePlacement::not_finite:
+          throw invalid_input("ClippedPowerDiagram: site " + std::to_string(i) + " has a non-finite coordinate");
+        case SitePlacement::outside:
+          throw invalid_input("ClippedPowerDiagram: site " + std::to_string(i) + " at " + to_string(q[i]) +
+                              " is outside the domain");
+        case SitePlacement::on_boundary:
+          throw invalid_input("ClippedPowerDiagram: site " + std::to_string(i) + " at " + to_string(q[i]) +
+                              " lies on the boundary of the domain; sites must be strictly inside");
+      }
+  }
+
+  // ---- the domain's planes -------------------------------------------------------
+  /// Box: its six planes (the starting cell). Convex polytope: its half-spaces,
+  /// then an auxiliary box around it, grown by a quarter of its extent so that
+  /// the half-spaces cut its planes away entirely.
+  void prepare_domain() {
+    bounding_.clear();
+    domain_plane_count_ = 0;
+    periodic_ = false;
+    std::visit(
+        [&](const auto& d) {
+          using Dom = std::decay_t<decltype(d)>;
+          if constexpr (Dom::is_periodic) {
+            periodic_ = true;
+            period_ = d.period();
+            lower_ = d.lower();
+            extent_ = d.period();
+          } else {
+            for (const auto& h : d.halfspaces()) bounding_.push_back(h);
+            domain_plane_count_ = Index(bounding_.size());
+            lower_ = d.lower();
+            extent_ = d.upper() - d.lower();
+            if constexpr (!std::is_same_v<Dom, Box<3>>) {
+              const Point grow = extent_ / 4;
+              const Box<3> aux(lower_ - grow, lower_ + extent_ + grow);
+              for (const auto& h : aux.halfspaces()) bounding_.push_back(h);
+            }
+          }
+        },
+        domain_);
+    const double h = std::cbrt(extent_.prod() / double(std::max<Index>(size(), 1)));
+    plane_scale_ = std::exp2(std::round(std::log2(2 * h)));  // like the bisectors' normals 2(q_j - q_i)
+  }
+
+  /// Bounding plane k relative to site q: (s n)·x <= s (c - n·q), s a power of two.
+  clipping::CellPlane bounding_plane(Index k, const Point& q) const {
+    const auto& h = bounding_[std::size_t(k)];
+    clipping::CellPlane p;
+    p.normal = plane_scale_ * h.normal;
+    const bool axis = (h.normal.array() != 0).count() == 1;
+    const double c = h.offset - h.normal.dot(q);
+    p.offset = plane_scale_ * c;
+    p.normal_magnitude = plane_scale_ * h.normal.cwiseAbs().maxCoeff();
+    p.offset_magnitude =
+        plane_scale_ * (axis ? std::abs(c) : std::abs(h.offset) + h.normal.cwiseAbs().dot(q.cwiseAbs()));
+    p.source.neighbour = -1 - k;
+    return p;
+  }
+
+  /// The power bisector of site i and the image q_j + image ⊙ P of site j:
+  /// 2d·x <= |d|² + w_i - w_j, d = q_j + image ⊙ P - q_i.
+  clipping::CellPlane bisector(Index i, const Point& qj, double wj, Index j,
+                               const std::array<std::int16_t, 3>& image) const {
+    const Point& qi = sites_[std::size_t(i)];
+    Point d = qj - qi, magnitude = d.cwiseAbs();
+    if (periodic_)
+      for (int k = 0; k < 3; ++k)
+        if (image[std::size_t(k)] != 0) {
+          const double shift = double(image[std::size_t(k)]) * period_[k];
+          d[k] += shift;
+          magnitude[k] += std::abs(shift);
+        }
+    clipping::CellPlane p;
+    p.normal = 2 * d;
+    p.offset = d.squaredNorm() + weights_[std::size_t(i)] - wj;
+    p.normal_magnitude = 2 * magnitude.maxCoeff();
+    p.offset_magnitude = magnitude.squaredNorm() + std::abs(weights_[std::size_t(i)]) + std::abs(wj);
+    p.source.neighbour = j;
+    p.source.image = image;
+    return p;
+  }
+
+  /// The exact coefficients of a plane of cell i (CGAL::Mpzf), from the input.
+  clipping::ExactPlane<CGAL::Mpzf> exact_plane(Index i, const clipping::PlaneSource& s) const {
+    using Q = CGAL::Mpzf;
+    const Point& qi = sites_[std::size_t(i)];
+    clipping::ExactPlane<Q> e;
+    if (s.is_domain()) {
+      const auto& h = bounding_[std::size_t(s.domain_plane())];
+      Q c = Q(h.offset);
+      for (int k = 0; k < 3; ++k) c = c - Q(h.normal[k]) * Q(qi[k]);
+      for (int k = 0; k < 3; ++k) e.normal[std::size_t(k)] = Q(plane_scale_) * Q(h.normal[k]);
+      e.offset = Q(plane_scale_) * c;
+      return e;
+    }
+    const Point& qj = sites_[std::size_t(s.neighbour)];
+    Q off = Q(weights_[std::size_t(i)]) - Q(weights_[std::size_t(s.neighbour)]);
+    for (int k = 0; k < 3; ++k) {
+      Q d = Q(qj[k]) - Q(qi[k]);
+      if (s.image[std::size_t(k)] != 0) d = d + Q(double(s.image[std::size_t(k)])) * Q(period_[k]);
+      e.normal[std::size_t(k)] = Q(2.0) * d;
+      off = off + d * d;
+    }
+    e.offset = off;
+    return e;
+  }
+
+  // ---- one cell -----------------------------------------------------------------
+  void starting_cell(Index i, Scratch& s) const {
+    auto exact = [&](const clipping::PlaneSource& src) { return exact_plane(i, src); };
+    const Point& q = sites_[std::size_t(i)];
+    std::array<clipping::CellPlane, 6> box;
+    if (periodic_) {
+      for (int k = 0; k < 6; ++k) {
+        std::array<std::int16_t, 3> image{0, 0, 0};
+        image[std::size_t(k / 2)] = std::int16_t(k % 2 ? 1 : -1);
+        box[std::size_t(k)] = bisector(i, q, weights_[std::size_t(i)], i, image);
+      }
+      s.cell.reset_to_box(box);
+      return;
+    }
+    const Index first_box = Index(bounding_.size()) - 6;  // the Box's own planes, or the auxiliary box
+    for (int k = 0; k < 6; ++k) box[std::size_t(k)] = bounding_plane(first_box + k, q);
+    s.cell.reset_to_box(box);
+    if (first_box > 0)
+      for (Index k = 0; k < domain_plane_count_; ++k) s.cell.clip(bounding_plane(k, q), exact);
+  }
+
+  /// Whether no site at distance >= d_min from q_i can cut the cell (the
+  /// security radius of the header comment).
+  bool secure(double squared_radius, double d_min, double wi) const {
+    const double r = std::sqrt(squared_radius) * (1 + 1e-9);
+    if (!(d_min >= r)) return false;
+    const double gap = d_min - r;
+    return gap * gap >= r * r - wi + grid_.max_weight();
+  }
+
+  void build_cell(Index i, Scratch& s) const {
+    starting_cell(i, s);
+    auto exact = [&](const clipping::PlaneSource& src) { return exact_plane(i, src); };
+    const Point& q = sites_[std::size_t(i)];
+    const double wi = weights_[std::size_t(i)];
+    const auto centre = grid_.cell_of(q);
+    const auto entries = grid_.entries();
+    auto& cand = s.candidates;
+    cand.clear();
+    std::size_t next = 0;
+    double r2 = s.cell.squared_radius();
+    auto by_distance = [](const Candidate& a, const Candidate& b) {
+      if (a.d2 != b.d2) return a.d2 < b.d2;
+      if (a.slot != b.slot) return a.slot < b.slot;
+      return a.image < b.image;
+    };
+    for (int ring = 0;; ++ring) {
+      grid_.for_each_in_ring(centre, ring, [&](Index c, const std::array<std::int16_t, 3>& image) {
+        const auto cell_entries = grid_.entries_of(c);
+        const Index base = Index(cell_entries.data() - entries.data());
+        for (Index a = 0; a < Index(cell_entries.size()); ++a) {
+          const auto& e = cell_entries[std::size_t(a)];
+          Point p = e.q;
+          if (periodic_)
+            for (int k = 0; k < 3; ++k) p[k] += double(image[std::size_t(k)]) * period_[k];
+          else if (e.id == i)
+            continue;
+          if (periodic_ && e.id == i && image == std::array<std::int16_t, 3>{0, 0, 0}) continue;
+          cand.push_back({(p - q).squaredNorm(), base + a, image});
+        }
+      });
+      std::sort(cand.begin() + std::ptrdiff_t(next), cand.end(), by_distance);
+      const double covered = grid_.covered_radius(centre, q, ring);
+      for (; next < cand.size() && cand[next].d2 <= covered * covered; ++next) {
+        const Candidate& c = cand[next];
+        if (secure(r2, std::sqrt(c.d2), wi)) return;
+        const auto& e = entries[std::size_t(c.slot)];
+        const auto plane = bisector(i, e.q, e.w, e.id, c.image);
+        // quick rejection: the plane misses the ball B(0, R) around the cell
+        if (plane.offset > 0 && plane.offset * plane.offset > r2 * (1 + 1e-9) * plane.normal.squaredNorm()) continue;
+        if (s.cell.clip(plane, exact)) {
+          if (s.cell.empty()) return;
+          r2 = s.cell.squared_radius();
+        }
+      }
+      if (covered == std::numeric_limits<double>::infinity()) return;
+      if (next == cand.size() ? secure(r2, covered, wi) : secure(r2, std::min(covered, std::sqrt(cand[next].d2)), wi))
+        return;
+    }
+  }
+
+  /// The measures of the built cell: volume, moment and second moment about
+  /// q_i into s; face(plane, area, moment relative to q_i) for every face.
+  template <class FaceVisit>
+  void measure(Scratch& s, FaceVisit&& face) const {
+    const auto& corners = s.cell.corners();
+    const auto& planes = s.cell.planes();
+    s.first_corner.assign(planes.size(), -1);
+    for (int t = 0; t < int(corners.size()); ++t)
+      for (int p : corners[std::size_t(t)].planes)
+        if (s.first_corner[std::size_t(p)] < 0) s.first_corner[std::size_t(p)] = t;
+    const Point apex = corners[0].point;  // moments about it, then about the site
+    Scalar volume = 0, second = 0;
+    Point moment = Point::Zero();
+    for (int p = 0; p < int(planes.size()); ++p) {
+      const int start = s.first_corner[std::size_t(p)];
+      if (start < 0) continue;
+      // the corners around face p, counter-clockwise seen from outside
+      s.polygon.clear();
+      int t = start;
+      do {
+        const auto& v = corners[std::size_t(t)].planes;
+        const int at = v[0] == p ? 0 : (v[1] == p ? 1 : 2);
+        s.polygon.push_back(corners[std::size_t(t)].point);
+        t = s.cell.corner_with_edge(p, v[std::size_t((at + 2) % 3)]);
+      } while (t != start && s.polygon.size() <= corners.size());
+      // fans from the face's first corner (the face), and from the cell's
+      // first corner (the volume): no cancellation when the cell lies far
+      // from its site (large weights)
+      const Point unit = planes[std::size_t(p)].normal.normalized();
+      Scalar area = 0;
+      Point face_moment = Point::Zero();
+      const Point a = s.polygon[0] - apex;
+      for (std::size_t k = 1; k + 1 < s.polygon.size(); ++k) {
+        const Point b = s.polygon[k] - apex, c = s.polygon[k + 1] - apex;
+        const Scalar tri = (b - a).cross(c - a).dot(unit) / 2;
+        area += tri;
+        face_moment += tri * (b + c - 2 * a) / 3;
+        const Scalar tet = a.dot(b.cross(c)) / 6;
+        volume += tet;
+        moment += tet * (a + b + c) / 4;
+        second += tet / 10 * (a.squaredNorm() + b.squaredNorm() + c.squaredNorm() + a.dot(b) + b.dot(c) + c.dot(a));
+      }
+      const Point moment_about_site = area * s.polygon[0] + face_moment;
+      face(planes[std::size_t(p)], area, moment_about_site);
+    }
+    // ∫|x|² = ∫|y|² + 2 apex·∫y + |apex|² V, x = apex + y
+    s.volume = volume;
+    s.moment = moment + volume * apex;
+    s.second_moment = second + 2 * apex.dot(moment) + apex.squaredNorm() * volume;
+  }
+
+  void measure_into(Index i, Scratch& s, std::vector<FacetType>& facets);
+
+  AnyDomain<3> domain_;
+  PointList<3, Scalar> sites_;
+  std::vector<Scalar> weights_;
+  detail::DiagramMeasures<3, Scalar> measures_;
+  clipping::SiteGrid grid_;
+  std::vector<HalfSpace<3, Scalar>> bounding_;  // domain half-spaces, then the auxiliary box
+  Index domain_plane_count_ = 0;
+  bool periodic_ = false;
+  Point period_ = Point::Ones(), lower_ = Point::Zero(), extent_ = Point::Ones();
+  double plane_scale_ = 1;
+  std::vector<std::vector<FacetType>> chunk_facets_;
+  tbb::enumerable_thread_specific<Scratch> scratches_;
+};
+
+/// The measures of cell i into the diagram's arrays, its facets (each once)
+/// into `facets`.
+template <int D>
+void ClippedPowerDiagram<D>::measure_into(Index i, Scratch& s, std::vector<FacetType>& facets) {
+  const std::size_t u = std::size_t(i);
+  const Point& qi = sites_[u];
+  auto& m = measures_;
+  build_cell(i, s);
+  const Point nan = Point::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+  m.boundary_centroid[u] = nan;
+  m.boundary_normal[u] = Point::Zero();
+  m.boundary_area[u] = 0;
+  m.neighbour_count[u] = 0;
+  if (s.cell.empty()) {
+    m.hidden[u] = 1;
+    m.volume[u] = m.second_moment[u] = 0;
+    m.centroid[u] = nan;
+    return;
+  }
+  m.hidden[u] = 0;
+  const std::size_t first = facets.size();
+  Scalar b_area = 0;
+  Point b_moment = Point::Zero(), b_normal = Point::Zero();
+  s.face_areas.clear();
+  measure(s, [&](const clipping::CellPlane& p, Scalar area, const Point& moment) {
+    if (p.source.is_domain()) {
+      b_area += area;
+      b_moment += moment;
+      b_normal += area * bounding_[std::size_t(p.source.domain_plane())].normal;
+      return;
+    }
+    s.face_areas.push_back(area);
+    const Index j = p.source.neighbour;
+    const auto& img = p.source.image;
+    const bool mine = j > i || (j == i && img > std::array<std::int16_t, 3>{0, 0, 0});
+    if (mine) {
+      FacetType f;
+      f.i = i;
+      f.j = j;
+      f.area = area;
+      f.shift = Point::Zero();
+      if (periodic_)
+        for (int k = 0; k < 3; ++k) f.shift[k] = double(img[std::size_t(k)]) * period_[k];
+      const Point d = p.normal / 2;  // q_j + shift - q_i
+      f.length = d.norm();
+      f.centroid = area != 0 ? Point(qi + moment / area) : Point(qi + d / 2);
+      facets.push_back(f);
+    }
+  });
+  m.volume[u] = s.volume;
+  m.second_moment[u] = s.second_moment;
+  m.centroid[u] = qi + s.moment / s.volume;
+  m.boundary_area[u] = b_area;
+  m.boundary_normal[u] = b_normal;
+  if (b_area != 0) m.boundary_centroid[u] = qi + b_moment / b_area;
+  // neighbours: faces of non-negligible area, as PowerDiagram counts them
+  const Scalar area_tol = Scalar(1e-12) * std::pow(std::abs(s.volume), Scalar(2) / 3);
+  m.neighbour_count[u] =
+      Index(std::count_if(s.face_areas.begin(), s.face_areas.end(), [&](Scalar a) { return std::abs(a) > area_tol; }));
+  std::sort(facets.begin() + std::ptrdiff_t(first), facets.end(), [](const FacetType& a, const FacetType& b) {
+    if (a.j != b.j) return a.j < b.j;
+    return std::lexicographical_compare(a.shift.data(), a.shift.data() + 3, b.shift.data(), b.shift.data() + 3);
+  });
+}
+
+template <int D>
+void ClippedPowerDiagram<D>::update() {
+  prepare_domain();
+  grid_.build(sites_, weights_, lower_, extent_, periodic_);
+  const Index n = size();
+  measures_.resize(n);
+  // chunks of cells in grid order (spatial locality), each its own facet list
+  constexpr Index grain = 256;
+  const Index chunks = (n + grain - 1) / grain;
+  chunk_facets_.resize(std::size_t(chunks));
+  const auto entries = grid_.entries();
+  tbb::parallel_for(Index(0), chunks, [&](Index chunk) {
+    Scratch& s = scratches_.local();
+    auto& facets = chunk_facets_[std::size_t(chunk)];
+    facets.clear();
+    for (Index k = chunk * grain; k < std::min(n, (chunk + 1) * grain); ++k)
+      measure_into(entries[std::size_t(k)].id, s, facets);
+  });
+  std::vector<std::size_t> offset(std::size_t(chunks) + 1, 0);
+  for (Index c = 0; c < chunks; ++c) offset[std::size_t(c) + 1] = offset[std::size_t(c)] + chunk_facets_[std::size_t(c)].size();
+  measures_.facets.resize(offset[std::size_t(chunks)]);
+  tbb::parallel_for(Index(0), chunks, [&](Index c) {
+    std::copy(chunk_facets_[std::size_t(c)].begin(), chunk_facets_[std::size_t(c)].end(),
+              measures_.facets.begin() + std::ptrdiff_t(offset[std::size_t(c)]));
+  });
+}
+
+}  // namespace pdm
+
+#endif  // PDM_POWER_CLIPPED_POWER_DIAGRAM_HPP
