@@ -10,6 +10,8 @@
 //   pdm_PowerDiagram  pdm's full clipped diagram with all measures (V_i, b_i,
 //                     second moments, A_ij, b_ij, l_ij, boundary parts), built
 //                     from scratch (constructor, site validation included);
+//   pdm_ClippedPowerDiagram_3D  the same measures by ClippedPowerDiagram<3>,
+//                     the per-cell clipping construction (no triangulation);
 //   pdm_update        set_weights + update() on an existing diagram (weights
 //                     halved and doubled: a rebuild);
 //   pdm_reweight_2D   small weight steps (Newton) on well-spaced sites: the
@@ -44,6 +46,7 @@
 #include <vector>
 
 #include "pdm/instances.hpp"  // PowerDiagram<2, 3> is compiled once, in pdm_instances
+#include "pdm/power/clipped_power_diagram.hpp"
 #include "pdm/power/power_diagram.hpp"
 #include "pdm/solvers/centroidal.hpp"
 
@@ -225,6 +228,30 @@ void pdm_PowerDiagram(benchmark::State& state) {
   set_counters(state, pd);
 }
 
+void pdm_ClippedPowerDiagram_3D(benchmark::State& state) {
+  const auto& s = sites<3>(state.range(0));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    {
+      pdm::ClippedPowerDiagram<3> pd(pdm::Box<3>(), s.q, s.w);
+      benchmark::DoNotOptimize(pd.facets().data());
+    }
+    state.SetIterationTime(seconds_since(t0));
+  }
+  pdm::ClippedPowerDiagram<3> pd(pdm::Box<3>(), s.q, s.w);
+  double v = 0;
+  long hidden = 0;
+  for (pdm::Index i = 0; i < pd.size(); ++i) v += pd.volume(i), hidden += pd.is_hidden(i);
+  if (std::abs(v - 1.0) > 1e-9) {
+    std::fprintf(stderr, "bench_power: clipped total volume %.17g != 1\n", v);
+    std::abort();
+  }
+  state.counters["hidden"] = double(hidden);
+  state.counters["facets"] = double(pd.facets().size());
+  state.counters["sites/s"] = benchmark::Counter(double(pd.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 template <int D>
 void pdm_update(benchmark::State& state) {
   const auto& s = sites<D>(state.range(0));
@@ -362,10 +389,11 @@ void check_against_voro(long n) {
   std::vector<double> vv;
   const VoroTotals t = voro_cells(s, &vv);
   pdm::PowerDiagram<3> pd(pdm::Box<3>(), s.q, s.w);
+  const pdm::ClippedPowerDiagram<3> clipped(pdm::Box<3>(), s.q, s.w);
   double total = 0, worst = 0;
   for (pdm::Index i = 0; i < pd.size(); ++i) {
     total += pd.volume(i);
-    worst = std::max(worst, std::abs(pd.volume(i) - vv[i]));
+    worst = std::max({worst, std::abs(pd.volume(i) - vv[i]), std::abs(clipped.volume(i) - vv[i])});
   }
   if (std::abs(total - t.volume) > 1e-9 || std::abs(t.volume - 1.0) > 1e-9 || worst > 1e-9 / double(n) * 1e3) {
     std::fprintf(stderr, "bench_power: pdm (total %.17g) and voro++ (total %.17g) disagree, worst cell %.3g\n", total,
@@ -410,6 +438,7 @@ BENCHMARK(CGAL_RT3)->Apply(one);
 BENCHMARK(CGAL_RT3_cells)->Apply(one);
 BENCHMARK(CGAL_RT3_parallel)->Args({100000, 2})->Args({1000000, 2})->Unit(benchmark::kMillisecond)->UseManualTime();
 BENCHMARK(pdm_PowerDiagram<3>)->Apply(two);
+BENCHMARK(pdm_ClippedPowerDiagram_3D)->Apply(two);
 #ifdef PDM_BENCH_HAVE_VORO
 BENCHMARK(voro_container_poly)->Apply(one);
 #endif

@@ -270,6 +270,56 @@ TEST(Clipped3D, FacetSeenFromBothSides) {
   EXPECT_GT(checked, 1000);
 }
 
+/// The side tests at an exact tie and one ulp off it: a plane through a corner
+/// of the cube [-1, 1]^3 does not enter the cell (the tie rule), one an ulp
+/// closer cuts the corner off, one an ulp farther does not; the values are far
+/// below the filter's bound, so only the exact evaluation decides them.
+TEST(Clipped3D, ConvexCellExactTies) {
+  using pdm::clipping::CellPlane;
+  std::array<CellPlane, 6> box;
+  for (int k = 0; k < 6; ++k) {
+    box[std::size_t(k)].normal = V3::Zero();
+    box[std::size_t(k)].normal[k / 2] = k % 2 ? 1 : -1;
+    box[std::size_t(k)].offset = 1;
+    box[std::size_t(k)].normal_magnitude = box[std::size_t(k)].offset_magnitude = 1;
+    box[std::size_t(k)].source.neighbour = -1 - k;
+  }
+  std::vector<CellPlane> planes(box.begin(), box.end());
+  auto exact = [&](const pdm::clipping::PlaneSource& src) {
+    const CellPlane& p = planes[std::size_t(src.neighbour < 0 ? -1 - src.neighbour : 6 + src.neighbour)];
+    return pdm::clipping::ExactPlane<CGAL::Mpzf>{{CGAL::Mpzf(p.normal[0]), CGAL::Mpzf(p.normal[1]), CGAL::Mpzf(p.normal[2])},
+                                                 CGAL::Mpzf(p.offset)};
+  };
+  auto diagonal = [&](double offset) {
+    CellPlane p;
+    p.normal = V3(1, 1, 1);
+    p.offset = offset;
+    p.normal_magnitude = 1;
+    p.offset_magnitude = 3;
+    p.source.neighbour = pdm::Index(planes.size()) - 6;
+    planes.push_back(p);
+    return p;
+  };
+  pdm::clipping::ConvexCell cell;
+  cell.reset_to_box(box);
+  ASSERT_EQ(cell.corners().size(), 8u);
+  EXPECT_FALSE(cell.clip(diagonal(3.0), exact)) << "a plane through a corner only touches the cell";
+  EXPECT_FALSE(cell.clip(diagonal(std::nextafter(3.0, 4.0)), exact));
+  EXPECT_EQ(cell.corners().size(), 8u);
+  EXPECT_TRUE(cell.clip(diagonal(std::nextafter(3.0, 0.0)), exact)) << "an ulp closer, it cuts the corner off";
+  EXPECT_EQ(cell.corners().size(), 10u);
+  // and a plane through the three new corners' common point region: through
+  // the far corner (-1, -1, -1) exactly, from the other side
+  CellPlane far;
+  far.normal = V3(-1, -1, -1);
+  far.offset = 3;
+  far.normal_magnitude = 1;
+  far.offset_magnitude = 3;
+  far.source.neighbour = pdm::Index(planes.size()) - 6;
+  planes.push_back(far);
+  EXPECT_FALSE(cell.clip(far, exact));
+}
+
 template <class T>
 bool same_bits(const T& a, const T& b) {
   return std::memcmp(&a, &b, sizeof(T)) == 0;

@@ -320,7 +320,89 @@ class ClippedPowerDiagram {
     return gap * gap >= r * r - wi + grid_.max_weight();
   }
 
+  /// r + sqrt(max(0, r² - w_i + W)), r the corner radius grown by 1e-9: no
+  /// site at this distance or more can cut the cell.
+  double security_distance(double squared_radius, double wi) const {
+    const double r = std::sqrt(squared_radius) * (1 + 1e-9);
+    return r + std::sqrt(std::max(0.0, r * r - wi + grid_.max_weight()));
+  }
+
+  /// The cell of site i: the grid cells in the order of the offset table (no
+  /// sort per site), each site's plane unless it is beyond the security
+  /// distance; when the table runs out first (few sites on a torus, huge
+  /// weights), the nearest-first rings of build_cell_by_rings.
   void build_cell(Index i, Scratch& s) const {
+    starting_cell(i, s);
+    auto exact = [&](const clipping::PlaneSource& src) { return exact_plane(i, src); };
+    const Point& q = sites_[std::size_t(i)];
+    const double wi = weights_[std::size_t(i)];
+    const auto centre = grid_.cell_of(q);
+    double r2;
+    Point lo, hi;
+    s.cell.bounds(r2, lo, hi);
+    double security = security_distance(r2, wi);
+    // one candidate: skipped beyond the security distance or when its plane
+    // misses the ball B(0, R) or the bounding box of the corners (with a
+    // relative margin of 1e-9); false once the cell is empty
+    auto clip_by = [&](const clipping::SiteGrid::Entry& e, double d2, const std::array<std::int16_t, 3>& image) {
+      if (d2 >= security * security) return true;
+      const auto plane = bisector(i, e.q, e.w, e.id, image);
+      const double n2 = plane.normal.squaredNorm();
+      if (plane.offset > 0 && plane.offset * plane.offset > r2 * (1 + 1e-9) * n2) return true;
+      const Point& n = plane.normal;
+      const double support = std::max(n[0] * lo[0], n[0] * hi[0]) + std::max(n[1] * lo[1], n[1] * hi[1]) +
+                             std::max(n[2] * lo[2], n[2] * hi[2]);
+      if (support + 1e-9 * std::sqrt(n2 * r2) < plane.offset) return true;
+      if (s.cell.clip(plane, exact)) {
+        if (s.cell.empty()) return false;
+        s.cell.bounds(r2, lo, hi);
+        security = security_distance(r2, wi);
+      }
+      return true;
+    };
+    // the grid cells around q's own, each site in turn: visit(entry, d2, image)
+    auto for_each_site = [&](const clipping::SiteGrid::Offset& off, auto&& visit) {
+      Index c;
+      std::array<std::int16_t, 3> image;
+      if (!grid_.resolve(centre, off.o, c, image)) return true;
+      if (grid_.squared_distance_to(centre, off.o, q) >= security * security) return true;
+      Point shift = Point::Zero();
+      if (periodic_)
+        for (int k = 0; k < 3; ++k) shift[k] = double(image[std::size_t(k)]) * period_[k];
+      const bool own_image = image == std::array<std::int16_t, 3>{0, 0, 0};
+      for (const auto& e : grid_.entries_of(c)) {
+        if (e.id == i && own_image) continue;
+        if (!visit(e, (e.q + shift - q).squaredNorm(), image)) return false;
+      }
+      return true;
+    };
+    // first the 27 grid cells around q's own (lower bound 0), nearest first,
+    // so that the cell shrinks fast; then the rest of the table in its order
+    const auto offsets = grid_.offsets();
+    std::size_t k = 0;
+    auto& cand = s.candidates;
+    cand.clear();
+    for (; k < offsets.size() && offsets[k].lower_bound == 0; ++k)
+      for_each_site(offsets[k], [&](const clipping::SiteGrid::Entry& e, double d2, const std::array<std::int16_t, 3>& image) {
+        cand.push_back({d2, Index(&e - grid_.entries().data()), image});
+        return true;
+      });
+    std::sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) {
+      if (a.d2 != b.d2) return a.d2 < b.d2;
+      if (a.slot != b.slot) return a.slot < b.slot;
+      return a.image < b.image;
+    });
+    for (const auto& c : cand)
+      if (!clip_by(grid_.entries()[std::size_t(c.slot)], c.d2, c.image)) return;
+    for (; k < offsets.size(); ++k) {
+      if (offsets[k].lower_bound >= security) return;
+      if (!for_each_site(offsets[k], clip_by)) return;
+    }
+    if (grid_.offsets_cover_grid() || grid_.reach_bound() >= security) return;
+    build_cell_by_rings(i, s);
+  }
+
+  void build_cell_by_rings(Index i, Scratch& s) const {
     starting_cell(i, s);
     auto exact = [&](const clipping::PlaneSource& src) { return exact_plane(i, src); };
     const Point& q = sites_[std::size_t(i)];

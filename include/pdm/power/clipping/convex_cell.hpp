@@ -159,21 +159,26 @@ class ConvexCell {
     max_normal_ = std::max(max_normal_, p.normal_magnitude);
     max_offset_ = std::max(max_offset_, p.offset_magnitude);
     const int count = int(corners_.size());
-    conflict_.assign(std::size_t(count), 0);
+    conflict_.resize(std::size_t(count));
     int outside = 0;
     const double bound = 24 * detail::filter_epsilon * max_normal_ * max_normal_ * max_normal_ * max_offset_;
     const detail::DoublePlaneView pv(p);
+    bool uncertain = false;  // some corner within the filter's bound: decided exactly below
     for (int t = 0; t < count; ++t) {
       const double v = detail::side_value(corners_[std::size_t(t)].h, pv);
-      int s;
-      if (v > bound)
-        s = 1;
-      else if (v < -bound)
-        s = -1;
-      else
-        s = exact_side(corners_[std::size_t(t)], p, exact);
-      if (s > 0) conflict_[std::size_t(t)] = 1, ++outside;
+      const bool out = v > bound;
+      conflict_[std::size_t(t)] = out;
+      outside += out;
+      uncertain |= !out && !(v < -bound);
     }
+    if (uncertain)
+      for (int t = 0; t < count; ++t) {
+        const double v = detail::side_value(corners_[std::size_t(t)].h, pv);
+        if (v > bound || v < -bound) continue;
+        const bool out = exact_side(corners_[std::size_t(t)], p, exact) > 0;
+        conflict_[std::size_t(t)] = out;
+        outside += out;
+      }
     if (outside == 0) return false;
     if (outside == count) {
       empty_ = true;
@@ -182,11 +187,14 @@ class ConvexCell {
     }
     const int np = int(planes_.size());
     add_plane(p);
+    // the new corners (a, b, new) on the boundary edges a -> b of the zone,
+    // into the slots of the removed ones, then appended; leftover removed
+    // slots filled from the back (only those corners get new adjacency)
     next_.clear();
-    for (int t = 0; t < count; ++t)
-      if (!conflict_[std::size_t(t)]) next_.push_back(corners_[std::size_t(t)]);
+    dead_.clear();
     for (int t = 0; t < count; ++t) {
       if (!conflict_[std::size_t(t)]) continue;
+      dead_.push_back(t);
       const auto& tri = corners_[std::size_t(t)].planes;
       for (int e = 0; e < 3; ++e) {
         const int a = tri[std::size_t(e)], b = tri[std::size_t((e + 1) % 3)];
@@ -195,8 +203,23 @@ class ConvexCell {
         next_.push_back(make_corner({a, b, np}, exact));
       }
     }
-    corners_.swap(next_);
-    rebuild_adjacency();
+    const std::size_t reuse = std::min(dead_.size(), next_.size());
+    for (std::size_t k = 0; k < reuse; ++k) {
+      corners_[std::size_t(dead_[k])] = next_[k];
+      link(dead_[k]);
+    }
+    for (std::size_t k = reuse; k < next_.size(); ++k) {
+      corners_.push_back(next_[k]);
+      link(int(corners_.size()) - 1);
+    }
+    for (std::size_t k = dead_.size(); k-- > reuse;) {
+      const int slot = dead_[k], last = int(corners_.size()) - 1;
+      if (slot != last) {
+        corners_[std::size_t(slot)] = corners_[std::size_t(last)];
+        link(slot);
+      }
+      corners_.pop_back();
+    }
     return true;
   }
 
@@ -212,6 +235,16 @@ class ConvexCell {
     for (const auto& c : corners_) r = std::max(r, c.point.squaredNorm());
     return r;
   }
+  /// max |x|² and the bounding box of the corners.
+  void bounds(double& squared_radius, Vec3& lower, Vec3& upper) const {
+    squared_radius = 0;
+    lower = upper = corners_.empty() ? Vec3::Zero() : corners_[0].point;
+    for (const auto& c : corners_) {
+      squared_radius = std::max(squared_radius, c.point.squaredNorm());
+      lower = lower.cwiseMin(c.point);
+      upper = upper.cwiseMax(c.point);
+    }
+  }
 
  private:
   void add_plane(const CellPlane& p) {
@@ -221,17 +254,19 @@ class ConvexCell {
     if (int(planes_.size()) > capacity_) {
       capacity_ = std::max(64, 2 * capacity_);
       edge_to_corner_.assign(std::size_t(capacity_) * std::size_t(capacity_), -1);
-      // rebuild_adjacency() follows every call that adds a plane
+      rebuild_adjacency();  // of the corners so far (clip() still walks them)
     }
   }
 
   void rebuild_adjacency() {
-    for (int t = 0; t < int(corners_.size()); ++t) {
-      const auto& v = corners_[std::size_t(t)].planes;
-      edge_to_corner_[std::size_t(v[0] * capacity_ + v[1])] = t;
-      edge_to_corner_[std::size_t(v[1] * capacity_ + v[2])] = t;
-      edge_to_corner_[std::size_t(v[2] * capacity_ + v[0])] = t;
-    }
+    for (int t = 0; t < int(corners_.size()); ++t) link(t);
+  }
+  /// The three oriented edges of corner t lead to it.
+  void link(int t) {
+    const auto& v = corners_[std::size_t(t)].planes;
+    edge_to_corner_[std::size_t(v[0] * capacity_ + v[1])] = t;
+    edge_to_corner_[std::size_t(v[1] * capacity_ + v[2])] = t;
+    edge_to_corner_[std::size_t(v[2] * capacity_ + v[0])] = t;
   }
 
   static Corner finish(const std::array<int, 3>& planes, detail::Homogeneous<double> h, int sign_w) {
@@ -278,6 +313,7 @@ class ConvexCell {
   std::vector<CellPlane> planes_;
   std::vector<Corner> corners_, next_;
   std::vector<char> conflict_;
+  std::vector<int> dead_;
   std::vector<int> edge_to_corner_;  // capacity_² entries: (a, b) -> corner with oriented edge a -> b
   int capacity_ = 0;
   double max_normal_ = 0, max_offset_ = 0;  // magnitudes over the planes met: the filters' scale

@@ -58,6 +58,7 @@ class SiteGrid {
       entries_[std::size_t(fill[std::size_t(cell_of_site_[std::size_t(i)])]++)] = {q[std::size_t(i)], w[std::size_t(i)], i};
       max_weight_ = std::max(max_weight_, w[std::size_t(i)]);
     }
+    build_offsets();
     for (std::size_t c = 0; c < cells; ++c)
       for (Index a = start_[c]; a < start_[c + 1]; ++a)
         for (Index b = a + 1; b < start_[c + 1]; ++b)
@@ -65,6 +66,48 @@ class SiteGrid {
             throw invalid_input("ClippedPowerDiagram: sites " + std::to_string(entries_[std::size_t(a)].id) + " and " +
                                 std::to_string(entries_[std::size_t(b)].id) + " coincide at " +
                                 to_string(entries_[std::size_t(a)].q));
+  }
+
+  /// The grid cells at Chebyshev distance <= offset_reach from a cell, as
+  /// offsets sorted by a lower bound on the distance between a point of the
+  /// centre cell and a point of the offset cell (voro++'s search order).
+  struct Offset {
+    std::array<std::int16_t, 3> o;
+    double lower_bound;
+  };
+  static constexpr int offset_reach = 8;
+  std::span<const Offset> offsets() const { return offsets_; }
+
+  /// Squared distance from x to grid cell c + o (of the universal cover on a torus).
+  double squared_distance_to(const std::array<int, 3>& c, const std::array<std::int16_t, 3>& o, const Vec3& x) const {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double lo = lower_[k] + double(c[k] + o[k]) * cell_size_[k], hi = lo + cell_size_[k];
+      const double gap = std::max({lo - x[k], x[k] - hi, 0.0});
+      d2 += gap * gap;
+    }
+    return d2;
+  }
+  /// Grid cell c + o as a cell of the grid and the periodic image it lies in;
+  /// false off the grid (no torus).
+  bool resolve(const std::array<int, 3>& c, const std::array<std::int16_t, 3>& o, Index& cell,
+               std::array<std::int16_t, 3>& image) const {
+    std::array<int, 3> t;
+    for (int k = 0; k < 3; ++k) {
+      t[k] = c[k] + o[k];
+      image[k] = 0;
+      if (t[k] >= 0 && t[k] < resolution_[k]) continue;
+      if (!periodic_) return false;
+      const int m = int(std::floor(double(t[k]) / resolution_[k]));
+      image[k] = std::int16_t(m);
+      t[k] -= m * resolution_[k];
+    }
+    cell = flat(t);
+    return true;
+  }
+  /// Whether the offsets reach every grid cell (off a torus, from any cell).
+  bool offsets_cover_grid() const {
+    return !periodic_ && std::max({resolution_[0], resolution_[1], resolution_[2]}) <= offset_reach + 1;
   }
 
   std::array<int, 3> cell_of(const Vec3& x) const {
@@ -126,6 +169,33 @@ class SiteGrid {
   }
 
  private:
+  void build_offsets() {
+    offsets_.clear();
+    const int r = offset_reach;
+    for (int z = -r; z <= r; ++z)
+      for (int y = -r; y <= r; ++y)
+        for (int x = -r; x <= r; ++x) {
+          const std::array<int, 3> o{x, y, z};
+          double d2 = 0;
+          for (int k = 0; k < 3; ++k) {
+            const double gap = double(std::max(0, std::abs(o[k]) - 1)) * cell_size_[k];
+            d2 += gap * gap;
+          }
+          offsets_.push_back({{std::int16_t(x), std::int16_t(y), std::int16_t(z)}, std::sqrt(d2)});
+        }
+    std::stable_sort(offsets_.begin(), offsets_.end(),
+                     [](const Offset& a, const Offset& b) { return a.lower_bound < b.lower_bound; });
+    // the reach of the table: every cell beyond it is at least this far
+    reach_bound_ = double(r) * cell_size_.minCoeff();
+  }
+
+ public:
+  /// Every site outside the offset table is at least this far from a site of the centre cell.
+  double reach_bound() const { return reach_bound_; }
+
+ private:
+  std::vector<Offset> offsets_;
+  double reach_bound_ = 0;
   bool periodic_ = false;
   Vec3 lower_ = Vec3::Zero(), cell_size_ = Vec3::Ones();
   std::array<int, 3> resolution_{1, 1, 1};
