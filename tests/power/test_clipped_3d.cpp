@@ -158,9 +158,7 @@ TEST(Clipped3D, RandomInBoxMatchesCgal) {
   const pdm::Box<3> box(V3(-1, 0, 2), V3(1, 0.5, 3));
   const auto q = points_in(box, 2000, rng);
   expect_same_as_cgal(box, q, std::vector<double>(q.size(), 0.0));
-  std::vector<double> w(q.size());
-  std::uniform_real_distribution<double> u(0, 1e-3);
-  for (auto& x : w) x = u(rng);
+  const auto w = random_weights(int(q.size()), 1e-3, rng);
   expect_same_as_cgal(box, q, w);
 }
 
@@ -186,9 +184,7 @@ TEST(Clipped3D, ClusteredSites) {
     if (box.contains_strictly(x)) q.push_back(x);
   }
   for (int k = 0; k < 50; ++k) q.push_back(points_in(box, 1, rng)[0]);  // a sparse background
-  std::vector<double> w(q.size());
-  std::uniform_real_distribution<double> u(0, 1e-4);
-  for (auto& x : w) x = u(rng);
+  const auto w = random_weights(int(q.size()), 1e-4, rng);
   expect_same_as_cgal(box, q, w);
 }
 
@@ -226,9 +222,7 @@ TEST(Clipped3D, ConvexPolytopeMatchesCgal) {
   std::mt19937_64 rng(4);
   const auto poly = slanted_polytope();
   const auto q = points_in(poly, 1500, rng);
-  std::vector<double> w(q.size());
-  std::uniform_real_distribution<double> u(0, 2e-4);
-  for (auto& x : w) x = u(rng);
+  const auto w = random_weights(int(q.size()), 2e-4, rng);
   expect_same_as_cgal(poly, q, w);
 }
 
@@ -236,13 +230,55 @@ TEST(Clipped3D, TorusMatchesCgal) {
   std::mt19937_64 rng(5);
   const pdm::PeriodicBox<3> torus(V3(0.5, -1, 0), V3(1, 0.7, 1.3));
   const auto q = points_in(torus, 1500, rng);
-  std::vector<double> w(q.size());
-  std::uniform_real_distribution<double> u(0, 1e-3);
-  for (auto& x : w) x = u(rng);
+  const auto w = random_weights(int(q.size()), 1e-3, rng);
   expect_same_as_cgal(torus, q, w);
   // a handful of sites: cells meet their own periodic images
   const auto few = points_in(torus, 5, rng);
   expect_same_as_cgal(torus, few, std::vector<double>(few.size(), 0.0));
+}
+
+/// Huge weights on a torus (the big sites' cells are most of it, nearly every
+/// small site is hidden), with either neighbour search.
+TEST(Clipped3D, TorusWithHugeWeights) {
+  std::mt19937_64 rng(9);
+  const pdm::PeriodicBox<3> torus;
+  auto q = points_in(torus, 600, rng);
+  auto w = random_weights(int(q.size()), 1e-4, rng);
+  for (double big : {1.5, 1.4, 1.3}) {
+    q.push_back(points_in(torus, 1, rng)[0]);
+    w.push_back(big);
+  }
+  const int hidden = expect_same_as_cgal(torus, q, w);
+  EXPECT_GT(hidden, 500);
+}
+
+/// The rings of grid cells in exact distance order (the fallback of the offset
+/// table) give the same cells (faces, hidden sites, volumes to rounding) on
+/// weighted sites in each domain.
+TEST(Clipped3D, RingSearchGivesTheSameCells) {
+  std::mt19937_64 rng(10);
+  auto check = [&](const auto& domain) {
+    const auto q = points_in(domain, 800, rng);
+    const auto w = random_weights(int(q.size()), 3e-3, rng);
+    const Clipped a(domain, q, w);
+    Clipped b(domain, q, w);
+    b.set_neighbour_search(Clipped::NeighbourSearch::rings);
+    b.update();
+    int mismatches = 0;
+    for (pdm::Index i = 0; i < a.size(); ++i) {
+      mismatches += a.is_hidden(i) != b.is_hidden(i);
+      const auto ca = a.cell(i), cb = b.cell(i);
+      mismatches += ca.faces.size() != cb.faces.size();
+      // the same faces; the planes are met in another order, so corners where
+      // more than three planes meet may be rounded otherwise: compare measures
+      mismatches += std::abs(a.volume(i) - b.volume(i)) > 1e-13 * std::max(a.volume(i), 1e-9);
+    }
+    EXPECT_EQ(mismatches, 0);
+    EXPECT_EQ(a.facets().size(), b.facets().size());
+  };
+  check(pdm::Box<3>());
+  check(slanted_polytope());
+  check(pdm::PeriodicBox<3>(V3(0, 0, 0), V3(1, 0.8, 1.2)));
 }
 
 /// A_ij seen from i equals A_ji seen from j (each cell built on its own).
@@ -250,9 +286,7 @@ TEST(Clipped3D, FacetSeenFromBothSides) {
   std::mt19937_64 rng(6);
   const pdm::PeriodicBox<3> torus;
   const auto q = points_in(torus, 400, rng);
-  std::vector<double> w(q.size());
-  std::uniform_real_distribution<double> u(0, 3e-3);
-  for (auto& x : w) x = u(rng);
+  const auto w = random_weights(int(q.size()), 3e-3, rng);
   const Clipped c(torus, q, w);
   std::map<FacetKey, double> area;
   for (pdm::Index i = 0; i < c.size(); ++i)
@@ -329,9 +363,7 @@ TEST(Clipped3D, BitwiseIndependentOfThreads) {
   std::mt19937_64 rng(7);
   const pdm::Box<3> box;
   const auto q = points_in(box, 20000, rng);
-  std::vector<double> w(q.size());
-  std::uniform_real_distribution<double> u(0, 1e-4);
-  for (auto& x : w) x = u(rng);
+  const auto w = random_weights(int(q.size()), 1e-4, rng);
   auto build = [&](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
     return Clipped(box, q, w);

@@ -123,6 +123,12 @@ class ClippedPowerDiagram {
   }
   /// Recomputes every cell and measure for the current sites and weights.
   void update();
+  /// How each cell finds its neighbours: voro++'s table of grid-cell offsets
+  /// (the default; rings when the table runs out), or rings of grid cells in
+  /// exact distance order throughout (slower; the same diagram). For tests and
+  /// comparisons; takes effect at the next update().
+  enum class NeighbourSearch { offset_table, rings };
+  void set_neighbour_search(NeighbourSearch s) { search_ = s; }
 
   /// One cell with every face, as seen from its site (for tests and tools):
   /// faces on bisectors (neighbour >= 0, with the periodic image) and on ∂Ω
@@ -142,7 +148,7 @@ class ClippedPowerDiagram {
   Cell cell(Index i) const {
     Scratch scratch;
     Cell out;
-    build_cell(i, scratch);
+    build(i, scratch);
     out.hidden = scratch.cell.empty();
     if (out.hidden) return out;
     measure(scratch, [&](const clipping::CellPlane& p, Scalar area, const Point& moment) {
@@ -311,56 +317,69 @@ class ClippedPowerDiagram {
       for (Index k = 0; k < domain_plane_count_; ++k) s.cell.clip(bounding_plane(k, q), exact);
   }
 
-  /// Whether no site at distance >= d_min from q_i can cut the cell (the
-  /// security radius of the header comment).
-  bool secure(double squared_radius, double d_min, double wi) const {
-    const double r = std::sqrt(squared_radius) * (1 + 1e-9);
-    if (!(d_min >= r)) return false;
-    const double gap = d_min - r;
-    return gap * gap >= r * r - wi + grid_.max_weight();
-  }
-
   /// r + sqrt(max(0, r² - w_i + W)), r the corner radius grown by 1e-9: no
-  /// site at this distance or more can cut the cell.
+  /// site at this distance or more can cut the cell (the security radius of
+  /// the header comment).
   double security_distance(double squared_radius, double wi) const {
     const double r = std::sqrt(squared_radius) * (1 + 1e-9);
     return r + std::sqrt(std::max(0.0, r * r - wi + grid_.max_weight()));
   }
 
-  /// The cell of site i: the grid cells in the order of the offset table (no
-  /// sort per site), each site's plane unless it is beyond the security
-  /// distance; when the table runs out first (few sites on a torus, huge
-  /// weights), the nearest-first rings of build_cell_by_rings.
-  void build_cell(Index i, Scratch& s) const {
-    starting_cell(i, s);
-    auto exact = [&](const clipping::PlaneSource& src) { return exact_plane(i, src); };
-    const Point& q = sites_[std::size_t(i)];
-    const double wi = weights_[std::size_t(i)];
-    const auto centre = grid_.cell_of(q);
-    double r2;
+  /// The clipping of one cell by candidate sites, with the cell's bounds and
+  /// security distance kept current.
+  struct CellClipper {
+    const ClippedPowerDiagram& diagram;
+    Index i;
+    Scratch& s;
+    double wi, r2 = 0, security = 0;
     Point lo, hi;
-    s.cell.bounds(r2, lo, hi);
-    double security = security_distance(r2, wi);
-    // one candidate: skipped beyond the security distance or when its plane
-    // misses the ball B(0, R) or the bounding box of the corners (with a
-    // relative margin of 1e-9); false once the cell is empty
-    auto clip_by = [&](const clipping::SiteGrid::Entry& e, double d2, const std::array<std::int16_t, 3>& image) {
+    CellClipper(const ClippedPowerDiagram& d, Index site, Scratch& scratch)
+        : diagram(d), i(site), s(scratch), wi(d.weights_[std::size_t(site)]) {
+      refresh();
+    }
+    void refresh() {
+      s.cell.bounds(r2, lo, hi);
+      security = diagram.security_distance(r2, wi);
+    }
+    /// Clips by the site of entry e (image `image`, at squared distance d2),
+    /// unless it is beyond the security distance or its plane misses the
+    /// ball B(0, R) or the bounding box of the corners (with a relative margin
+    /// of 1e-9). False once the cell is empty.
+    bool offer(const clipping::SiteGrid::Entry& e, double d2, const std::array<std::int16_t, 3>& image) {
       if (d2 >= security * security) return true;
-      const auto plane = bisector(i, e.q, e.w, e.id, image);
-      const double n2 = plane.normal.squaredNorm();
-      if (plane.offset > 0 && plane.offset * plane.offset > r2 * (1 + 1e-9) * n2) return true;
+      const auto plane = diagram.bisector(i, e.q, e.w, e.id, image);
       const Point& n = plane.normal;
+      const double n2 = n.squaredNorm();
+      if (plane.offset > 0 && plane.offset * plane.offset > r2 * (1 + 1e-9) * n2) return true;
       const double support = std::max(n[0] * lo[0], n[0] * hi[0]) + std::max(n[1] * lo[1], n[1] * hi[1]) +
                              std::max(n[2] * lo[2], n[2] * hi[2]);
       if (support + 1e-9 * std::sqrt(n2 * r2) < plane.offset) return true;
+      auto exact = [&](const clipping::PlaneSource& src) { return diagram.exact_plane(i, src); };
       if (s.cell.clip(plane, exact)) {
         if (s.cell.empty()) return false;
-        s.cell.bounds(r2, lo, hi);
-        security = security_distance(r2, wi);
+        refresh();
       }
       return true;
-    };
-    // the grid cells around q's own, each site in turn: visit(entry, d2, image)
+    }
+  };
+
+  static bool nearer(const Candidate& a, const Candidate& b) {
+    if (a.d2 != b.d2) return a.d2 < b.d2;
+    if (a.slot != b.slot) return a.slot < b.slot;
+    return a.image < b.image;
+  }
+
+  /// The cell of site i: the grid cells in the order of the offset table (no
+  /// sort per site), each site's plane unless it is beyond the security
+  /// distance; when the table runs out first (few grid cells on a torus
+  /// against huge weights), the nearest-first rings of build_cell_by_rings.
+  void build_cell(Index i, Scratch& s) const {
+    starting_cell(i, s);
+    const Point& q = sites_[std::size_t(i)];
+    const auto centre = grid_.cell_of(q);
+    CellClipper clipper(*this, i, s);
+    const double& security = clipper.security;
+    // the sites of grid cell centre + offset: visit(entry, d2, image)
     auto for_each_site = [&](const clipping::SiteGrid::Offset& off, auto&& visit) {
       Index c;
       std::array<std::int16_t, 3> image;
@@ -387,69 +406,61 @@ class ClippedPowerDiagram {
         cand.push_back({d2, Index(&e - grid_.entries().data()), image});
         return true;
       });
-    std::sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) {
-      if (a.d2 != b.d2) return a.d2 < b.d2;
-      if (a.slot != b.slot) return a.slot < b.slot;
-      return a.image < b.image;
-    });
+    std::sort(cand.begin(), cand.end(), nearer);
     for (const auto& c : cand)
-      if (!clip_by(grid_.entries()[std::size_t(c.slot)], c.d2, c.image)) return;
+      if (!clipper.offer(grid_.entries()[std::size_t(c.slot)], c.d2, c.image)) return;
+    auto offer = [&](const clipping::SiteGrid::Entry& e, double d2, const std::array<std::int16_t, 3>& image) {
+      return clipper.offer(e, d2, image);
+    };
     for (; k < offsets.size(); ++k) {
       if (offsets[k].lower_bound >= security) return;
-      if (!for_each_site(offsets[k], clip_by)) return;
+      if (!for_each_site(offsets[k], offer)) return;
     }
     if (grid_.offsets_cover_grid() || grid_.reach_bound() >= security) return;
     build_cell_by_rings(i, s);
   }
 
+  void build(Index i, Scratch& s) const {
+    if (search_ == NeighbourSearch::rings)
+      build_cell_by_rings(i, s);
+    else
+      build_cell(i, s);
+  }
+
+  /// The same by rings of grid cells around q's own, every site of a ring
+  /// sorted by distance, until the covered radius passes the security distance.
   void build_cell_by_rings(Index i, Scratch& s) const {
     starting_cell(i, s);
-    auto exact = [&](const clipping::PlaneSource& src) { return exact_plane(i, src); };
     const Point& q = sites_[std::size_t(i)];
-    const double wi = weights_[std::size_t(i)];
     const auto centre = grid_.cell_of(q);
     const auto entries = grid_.entries();
+    CellClipper clipper(*this, i, s);
     auto& cand = s.candidates;
     cand.clear();
     std::size_t next = 0;
-    double r2 = s.cell.squared_radius();
-    auto by_distance = [](const Candidate& a, const Candidate& b) {
-      if (a.d2 != b.d2) return a.d2 < b.d2;
-      if (a.slot != b.slot) return a.slot < b.slot;
-      return a.image < b.image;
-    };
     for (int ring = 0;; ++ring) {
       grid_.for_each_in_ring(centre, ring, [&](Index c, const std::array<std::int16_t, 3>& image) {
         const auto cell_entries = grid_.entries_of(c);
         const Index base = Index(cell_entries.data() - entries.data());
+        const bool own_image = image == std::array<std::int16_t, 3>{0, 0, 0};
         for (Index a = 0; a < Index(cell_entries.size()); ++a) {
           const auto& e = cell_entries[std::size_t(a)];
+          if (e.id == i && own_image) continue;
           Point p = e.q;
           if (periodic_)
             for (int k = 0; k < 3; ++k) p[k] += double(image[std::size_t(k)]) * period_[k];
-          else if (e.id == i)
-            continue;
-          if (periodic_ && e.id == i && image == std::array<std::int16_t, 3>{0, 0, 0}) continue;
           cand.push_back({(p - q).squaredNorm(), base + a, image});
         }
       });
-      std::sort(cand.begin() + std::ptrdiff_t(next), cand.end(), by_distance);
+      std::sort(cand.begin() + std::ptrdiff_t(next), cand.end(), nearer);
       const double covered = grid_.covered_radius(centre, q, ring);
       for (; next < cand.size() && cand[next].d2 <= covered * covered; ++next) {
         const Candidate& c = cand[next];
-        if (secure(r2, std::sqrt(c.d2), wi)) return;
-        const auto& e = entries[std::size_t(c.slot)];
-        const auto plane = bisector(i, e.q, e.w, e.id, c.image);
-        // quick rejection: the plane misses the ball B(0, R) around the cell
-        if (plane.offset > 0 && plane.offset * plane.offset > r2 * (1 + 1e-9) * plane.normal.squaredNorm()) continue;
-        if (s.cell.clip(plane, exact)) {
-          if (s.cell.empty()) return;
-          r2 = s.cell.squared_radius();
-        }
+        if (c.d2 >= clipper.security * clipper.security) return;
+        if (!clipper.offer(entries[std::size_t(c.slot)], c.d2, c.image)) return;
       }
-      if (covered == std::numeric_limits<double>::infinity()) return;
-      if (next == cand.size() ? secure(r2, covered, wi) : secure(r2, std::min(covered, std::sqrt(cand[next].d2)), wi))
-        return;
+      if (covered >= clipper.security) return;
+      if (next < cand.size() && cand[next].d2 >= clipper.security * clipper.security) return;
     }
   }
 
@@ -516,6 +527,7 @@ class ClippedPowerDiagram {
   bool periodic_ = false;
   Point period_ = Point::Ones(), lower_ = Point::Zero(), extent_ = Point::Ones();
   double plane_scale_ = 1;
+  NeighbourSearch search_ = NeighbourSearch::offset_table;
   std::vector<std::vector<FacetType>> chunk_facets_;
   tbb::enumerable_thread_specific<Scratch> scratches_;
 };
@@ -527,7 +539,7 @@ void ClippedPowerDiagram<D>::measure_into(Index i, Scratch& s, std::vector<Facet
   const std::size_t u = std::size_t(i);
   const Point& qi = sites_[u];
   auto& m = measures_;
-  build_cell(i, s);
+  build(i, s);
   const Point nan = Point::Constant(std::numeric_limits<Scalar>::quiet_NaN());
   m.boundary_centroid[u] = nan;
   m.boundary_normal[u] = Point::Zero();
