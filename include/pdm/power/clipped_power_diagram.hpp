@@ -341,12 +341,21 @@ class ClippedPowerDiagram {
       s.cell.bounds(r2, lo, hi);
       security = diagram.security_distance(r2, wi);
     }
+    /// Whether sites at squared distance >= d2 with weights <= w cannot cut
+    /// the cell: the security radius with w for W.
+    bool beyond(double d2, double w) const {
+      const double r = std::sqrt(r2) * (1 + 1e-9), t = r * r - wi + w;
+      if (t <= 0) return d2 >= r * r;
+      const double reach = r + std::sqrt(t);
+      return d2 >= reach * reach;
+    }
     /// Clips by the site of entry e (image `image`, at squared distance d2),
-    /// unless it is beyond the security distance or its plane misses the
-    /// ball B(0, R) or the bounding box of the corners (with a relative margin
-    /// of 1e-9). False once the cell is empty.
+    /// unless it is beyond the security distance (for the largest weight,
+    /// then for its own) or its plane misses the ball B(0, R) or the bounding
+    /// box of the corners (with a relative margin of 1e-9). False once the
+    /// cell is empty.
     bool offer(const clipping::SiteGrid::Entry& e, double d2, const std::array<std::int16_t, 3>& image) {
-      if (d2 >= security * security) return true;
+      if (d2 >= security * security || beyond(d2, e.w)) return true;
       const auto plane = diagram.bisector(i, e.q, e.w, e.id, image);
       const Point& n = plane.normal;
       const double n2 = n.squaredNorm();
@@ -384,7 +393,8 @@ class ClippedPowerDiagram {
       Index c;
       std::array<std::int16_t, 3> image;
       if (!grid_.resolve(centre, off.o, c, image)) return true;
-      if (grid_.squared_distance_to(centre, off.o, q) >= security * security) return true;
+      const double cell_d2 = grid_.squared_distance_to(centre, off.o, q);
+      if (cell_d2 >= security * security || clipper.beyond(cell_d2, grid_.max_weight_of(c))) return true;
       Point shift = Point::Zero();
       if (periodic_)
         for (int k = 0; k < 3; ++k) shift[k] = double(image[std::size_t(k)]) * period_[k];

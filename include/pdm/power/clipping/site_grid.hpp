@@ -54,9 +54,12 @@ class SiteGrid {
     entries_.resize(std::size_t(n));
     std::vector<Index> fill(start_.begin(), start_.end() - 1);
     max_weight_ = -std::numeric_limits<double>::infinity();
+    cell_max_weight_.assign(cells, -std::numeric_limits<double>::infinity());
     for (Index i = 0; i < n; ++i) {
-      entries_[std::size_t(fill[std::size_t(cell_of_site_[std::size_t(i)])]++)] = {q[std::size_t(i)], w[std::size_t(i)], i};
+      const std::size_t c = std::size_t(cell_of_site_[std::size_t(i)]);
+      entries_[std::size_t(fill[c]++)] = {q[std::size_t(i)], w[std::size_t(i)], i};
       max_weight_ = std::max(max_weight_, w[std::size_t(i)]);
+      cell_max_weight_[c] = std::max(cell_max_weight_[c], w[std::size_t(i)]);
     }
     build_offsets();
     for (std::size_t c = 0; c < cells; ++c)
@@ -125,6 +128,8 @@ class SiteGrid {
                                                     std::size_t(start_[std::size_t(cell) + 1] - start_[std::size_t(cell)]));
   }
   double max_weight() const { return max_weight_; }
+  /// The largest weight in one grid cell (-∞ when it is empty).
+  double max_weight_of(Index cell) const { return cell_max_weight_[std::size_t(cell)]; }
 
   /// Every grid cell at Chebyshev distance exactly r from `centre`:
   /// visit(cell, image), image the integer periodic shift (0 off a torus;
@@ -201,6 +206,7 @@ class SiteGrid {
   std::array<int, 3> resolution_{1, 1, 1};
   std::vector<Index> start_, cell_of_site_;
   std::vector<Entry> entries_;
+  std::vector<double> cell_max_weight_;
   double max_weight_ = 0;
 };
 
