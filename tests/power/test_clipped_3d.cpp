@@ -29,6 +29,7 @@ using Clipped = pdm::ClippedPowerDiagram<3>;
 
 static_assert(pdm::MovableComplex<Clipped>);
 static_assert(pdm::EmbeddedComplex<Clipped>);
+static_assert(pdm::SpatiallyOrderedComplex<Clipped>);
 
 // Every comparison is relative, at the scale where both constructions round:
 // ℓ_i = max(V_i^(1/3), the distance from q_i to its nearest neighbour), since
@@ -425,4 +426,24 @@ TEST(Clipped3D, CapacitySolveAgreesWithCgal) {
   EXPECT_LT(worst, 1e-5 * h2) << "the weights agree to the solver's tolerance";
 }
 
+}  // namespace
+
+namespace {
+/// Lloyd steps on either construction move the sites alike (in a torus, so
+/// that wrapping is exercised too).
+TEST(Clipped3D, LloydStepsAgreeWithCgal) {
+  std::mt19937_64 rng(11);
+  const pdm::PeriodicBox<3> torus;
+  const auto q = points_in(torus, 1000, rng);
+  pdm::PowerDiagram<3> ref(torus, q);
+  Clipped c(torus, q);
+  for (int step = 0; step < 3; ++step) {
+    pdm::lloyd_step(ref);
+    pdm::lloyd_step(c);
+  }
+  double worst = 0;
+  for (pdm::Index i = 0; i < c.size(); ++i)
+    worst = std::max(worst, torus.displacement(c.site(i), ref.site(i)).norm());
+  EXPECT_LT(worst, 1e-12) << "three Lloyd steps, sites spaced 0.1 apart";
+}
 }  // namespace

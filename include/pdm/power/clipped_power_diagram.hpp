@@ -105,6 +105,11 @@ class ClippedPowerDiagram {
   std::span<const Scalar> weights() const { return weights_; }
   std::span<const Scalar> volumes() const { return measures_.volume; }
 
+  /// SpatiallyOrderedComplex: the cells in the grid's order (grid cell by
+  /// grid cell), the order facets() comes in by owner; and its inverse.
+  std::span<const Index> spatial_order() const { return order_; }
+  std::span<const Index> spatial_rank() const { return rank_; }
+
   // ---- MutableComplex / MovableComplex --------------------------------------
   void set_weights(std::span<const Scalar> w) {
     if (w.size() != sites_.size())
@@ -538,6 +543,7 @@ class ClippedPowerDiagram {
   Point period_ = Point::Ones(), lower_ = Point::Zero(), extent_ = Point::Ones();
   double plane_scale_ = 1;
   NeighbourSearch search_ = NeighbourSearch::offset_table;
+  std::vector<Index> order_, rank_;  // grid order -> site, and back
   std::vector<std::vector<FacetType>> chunk_facets_;
   tbb::enumerable_thread_specific<Scratch> scratches_;
 };
@@ -613,6 +619,12 @@ void ClippedPowerDiagram<D>::update() {
   grid_.build(sites_, weights_, lower_, extent_, periodic_);
   const Index n = size();
   measures_.resize(n);
+  order_.resize(std::size_t(n));
+  rank_.resize(std::size_t(n));
+  for (Index k = 0; k < n; ++k) {
+    order_[std::size_t(k)] = grid_.entries()[std::size_t(k)].id;
+    rank_[std::size_t(order_[std::size_t(k)])] = k;
+  }
   // chunks of cells in grid order (spatial locality), each its own facet list
   constexpr Index grain = 256;
   const Index chunks = (n + grain - 1) / grain;
