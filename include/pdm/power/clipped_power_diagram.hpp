@@ -5,18 +5,22 @@
 // construction of voro++, geogram and Ray et al. 2018), with the measures of
 // PowerDiagram<3> (detail::DiagramMeasures: V_i, b_i, ∫|x-q_i|², A_ij, b_ij,
 // l_ij, the boundary part V_i ∩ ∂Ω, neighbour counts, hidden sites). Models
-// MovableComplex and EmbeddedComplex, so the solvers (solve_capacities,
-// lloyd_step, measure) take it as they take PowerDiagram<3>.
+// MovableComplex, EmbeddedComplex and SpatiallyOrderedComplex, so the solvers
+// (solve_capacities, lloyd_step, measure with the uniform density) take it as
+// they take PowerDiagram<3>.
 //
 // For each site i, independently (TBB over chunks of cells in grid order,
 // one clipping::ConvexCell per thread):
 //  1. the starting cell: the box, or the convex polytope (its bounding box,
 //     grown, clipped by its half-spaces), or on a torus the box q_i ± P/2 cut
 //     out by the bisectors of i's own periodic images;
-//  2. clipping by the power bisectors of the other sites (periodic images),
-//     nearest first, from the rings of clipping::SiteGrid, until the security
-//     radius below proves that no further site can cut the cell;
-//  3. the measures of the final polytope (fans of its faces from q_i).
+//  2. clipping by the power bisectors of the other sites (periodic images):
+//     those of the 27 grid cells around q_i's own (clipping::SiteGrid) sorted
+//     by distance, then grid cells in the order of voro++'s offset table,
+//     until the security radius below proves that no further site can cut
+//     the cell (each site and grid cell is also tested with its own largest
+//     weight before its plane is built);
+//  3. the measures of the final polytope (fans of its faces from a corner).
 // Each cell's computation is sequential and depends on the input alone, so the
 // results are bitwise independent of the number of threads.
 //
@@ -31,8 +35,9 @@
 //     d_min >= R   and   (d_min - R)² >= R² - w_i + W,
 // i.e. d_min >= R + sqrt(max(0, R² - w_i + W)); with equal weights the familiar
 // d_min >= 2R. R is the largest corner distance in floating point, grown by
-// a relative 1e-9 (the one place where the construction trusts rounded
-// corners rather than exact predicates).
+// a relative 1e-9: this test, and the quick rejection of planes that miss the
+// corners' bounding ball or box, are the places where the construction
+// trusts rounded corners rather than exact predicates.
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
