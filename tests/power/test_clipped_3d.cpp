@@ -429,6 +429,32 @@ TEST(Clipped3D, CapacitySolveAgreesWithCgal) {
 }  // namespace
 
 namespace {
+/// update_streaming_facets hands over exactly the facets update() keeps, in
+/// the same order, and leaves the per-site measures the same.
+TEST(Clipped3D, StreamedFacetsAreTheKeptOnes) {
+  std::mt19937_64 rng(12);
+  const pdm::Box<3> box;
+  const auto q = points_in(box, 5000, rng);
+  const auto w = random_weights(int(q.size()), 1e-4, rng);
+  const Clipped kept(box, q, w);
+  Clipped streamed(box, std::span<const V3>(q), std::span<const double>(w), Clipped::Deferred{});
+  std::vector<pdm::Facet<3>> got;
+  std::size_t batches = 0;
+  streamed.update_streaming_facets([&](std::span<const pdm::Facet<3>> f) {
+    got.insert(got.end(), f.begin(), f.end());
+    ++batches;
+  });
+  EXPECT_TRUE(streamed.facets().empty());
+  EXPECT_GT(batches, 10u);
+  ASSERT_EQ(got.size(), kept.facets().size());
+  int mismatches = 0;
+  for (std::size_t k = 0; k < got.size(); ++k)
+    mismatches += got[k].i != kept.facets()[k].i || got[k].j != kept.facets()[k].j ||
+                  std::memcmp(&got[k].area, &kept.facets()[k].area, sizeof(double)) != 0;
+  for (pdm::Index i = 0; i < kept.size(); ++i) mismatches += !same_bits(kept.volume(i), streamed.volume(i));
+  EXPECT_EQ(mismatches, 0);
+}
+
 /// Lloyd steps on either construction move the sites alike (in a torus, so
 /// that wrapping is exercised too).
 TEST(Clipped3D, LloydStepsAgreeWithCgal) {

@@ -79,6 +79,16 @@ class ClippedPowerDiagram {
     if (!weights.empty()) set_weights(weights);
     update();
   }
+  /// Takes the domain, sites and weights but computes nothing: call update()
+  /// or update_streaming_facets() before any measure.
+  struct Deferred {};
+  template <class Dom>
+    requires DiagramDomain<Dom, 3>
+  ClippedPowerDiagram(const Dom& domain, std::span<const Point> sites, std::span<const Scalar> weights, Deferred)
+      : domain_(domain) {
+    set_sites(sites);
+    if (!weights.empty()) set_weights(weights);
+  }
   template <class Dom>
     requires DiagramDomain<Dom, 3>
   ClippedPowerDiagram(const Dom& domain, const PointList<3, Scalar>& sites, const std::vector<Scalar>& weights = {})
@@ -133,6 +143,12 @@ class ClippedPowerDiagram {
   }
   /// Recomputes every cell and measure for the current sites and weights.
   void update();
+  /// update(), except that the facets go to sink(std::span<const Facet>) in
+  /// batches (owners in grid order, as facets() lists them) instead of being
+  /// kept: facets() is then empty. For diagrams whose facets (about 600 bytes
+  /// a site) do not fit in memory; the rest is about 200 bytes a site.
+  template <class Sink>
+  void update_streaming_facets(Sink&& sink);
   /// How each cell finds its neighbours: voro++'s table of grid-cell offsets
   /// (the default; rings when the table runs out), or rings of grid cells in
   /// exact distance order throughout (slower; the same diagram). For tests and
@@ -536,6 +552,9 @@ class ClippedPowerDiagram {
   }
 
   void measure_into(Index i, Scratch& s, std::vector<FacetType>& facets);
+  void prepare_cells();
+  void measure_chunks(Index first, Index last);
+  static constexpr Index cell_grain = 256;
 
   AnyDomain<3> domain_;
   PointList<3, Scalar> sites_;
@@ -620,6 +639,40 @@ void ClippedPowerDiagram<D>::measure_into(Index i, Scratch& s, std::vector<Facet
 
 template <int D>
 void ClippedPowerDiagram<D>::update() {
+  prepare_cells();
+  const Index n = size(), chunks = (n + cell_grain - 1) / cell_grain;
+  chunk_facets_.resize(std::size_t(chunks));
+  measure_chunks(0, chunks);
+  std::vector<std::size_t> offset(std::size_t(chunks) + 1, 0);
+  for (Index c = 0; c < chunks; ++c) offset[std::size_t(c) + 1] = offset[std::size_t(c)] + chunk_facets_[std::size_t(c)].size();
+  measures_.facets.resize(offset[std::size_t(chunks)]);
+  tbb::parallel_for(Index(0), chunks, [&](Index c) {
+    std::copy(chunk_facets_[std::size_t(c)].begin(), chunk_facets_[std::size_t(c)].end(),
+              measures_.facets.begin() + std::ptrdiff_t(offset[std::size_t(c)]));
+  });
+}
+
+template <int D>
+template <class Sink>
+void ClippedPowerDiagram<D>::update_streaming_facets(Sink&& sink) {
+  prepare_cells();
+  measures_.facets.clear();
+  const Index n = size(), chunks = (n + cell_grain - 1) / cell_grain;
+  constexpr Index batch = 64;  // chunks measured in parallel before their facets are handed over
+  chunk_facets_.resize(std::size_t(std::min(chunks, batch)));
+  for (Index first = 0; first < chunks; first += batch) {
+    const Index last = std::min(chunks, first + batch);
+    measure_chunks(first, last);
+    for (Index c = first; c < last; ++c) {
+      auto& facets = chunk_facets_[std::size_t(c - first)];
+      sink(std::span<const FacetType>(facets));
+    }
+  }
+}
+
+/// The domain's planes, the grid, the per-site arrays and the spatial order.
+template <int D>
+void ClippedPowerDiagram<D>::prepare_cells() {
   prepare_domain();
   grid_.build(sites_, weights_, lower_, extent_, periodic_);
   const Index n = size();
@@ -630,24 +683,20 @@ void ClippedPowerDiagram<D>::update() {
     order_[std::size_t(k)] = grid_.entries()[std::size_t(k)].id;
     rank_[std::size_t(order_[std::size_t(k)])] = k;
   }
-  // chunks of cells in grid order (spatial locality), each its own facet list
-  constexpr Index grain = 256;
-  const Index chunks = (n + grain - 1) / grain;
-  chunk_facets_.resize(std::size_t(chunks));
+}
+
+/// Chunks [first, last) of cell_grain cells in grid order (spatial locality),
+/// in parallel, chunk c's facets into chunk_facets_[c - first].
+template <int D>
+void ClippedPowerDiagram<D>::measure_chunks(Index first, Index last) {
+  const Index n = size();
   const auto entries = grid_.entries();
-  tbb::parallel_for(Index(0), chunks, [&](Index chunk) {
+  tbb::parallel_for(first, last, [&](Index chunk) {
     Scratch& s = scratches_.local();
-    auto& facets = chunk_facets_[std::size_t(chunk)];
+    auto& facets = chunk_facets_[std::size_t(chunk - first)];
     facets.clear();
-    for (Index k = chunk * grain; k < std::min(n, (chunk + 1) * grain); ++k)
+    for (Index k = chunk * cell_grain; k < std::min(n, (chunk + 1) * cell_grain); ++k)
       measure_into(entries[std::size_t(k)].id, s, facets);
-  });
-  std::vector<std::size_t> offset(std::size_t(chunks) + 1, 0);
-  for (Index c = 0; c < chunks; ++c) offset[std::size_t(c) + 1] = offset[std::size_t(c)] + chunk_facets_[std::size_t(c)].size();
-  measures_.facets.resize(offset[std::size_t(chunks)]);
-  tbb::parallel_for(Index(0), chunks, [&](Index c) {
-    std::copy(chunk_facets_[std::size_t(c)].begin(), chunk_facets_[std::size_t(c)].end(),
-              measures_.facets.begin() + std::ptrdiff_t(offset[std::size_t(c)]));
   });
 }
 
