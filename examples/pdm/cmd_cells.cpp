@@ -22,8 +22,8 @@ void run_cells_clipped(const CellsOptions& opt) {
   const auto spec = parse_domain_spec(opt.domain);
   const auto domain = make_domain<3>(spec);
   const auto table = read_sites(opt.input, 3);
-  const auto sites = table.points<3>();
   auto pd = with_site_lines(table, [&] {
+    const auto sites = table.points<3>();  // copied into the diagram, freed here
     return pdm::ClippedPowerDiagram<3>(domain, std::span<const pdm::Vec<3>>(sites), std::span<const double>(table.weights),
                                        pdm::ClippedPowerDiagram<3>::Deferred{});
   });

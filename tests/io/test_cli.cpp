@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "pdm/power/clipped_power_diagram.hpp"
 #include "pdm/power/power_diagram.hpp"
 #include "support/tool_run.hpp"
 
@@ -109,8 +110,9 @@ Sites<D> random_sites(int n, double lo, double hi, double wmax, unsigned seed) {
 
 /// Tool output equals the library's diagram of the same sites, bit for bit
 /// (17 significant digits round-trip a double), and Σ V_i = |Ω|.
-template <int D>
-void expect_matches_library(const pdm::PowerDiagram<D>& pd, const std::string& cells, const std::string& facets) {
+template <class Diagram>
+void expect_matches_library(const Diagram& pd, const std::string& cells, const std::string& facets) {
+  constexpr int D = Diagram::dimension;
   const auto rows = parse_cells(cells, D);
   ASSERT_EQ(rows.size(), std::size_t(pd.size()));
   double total = 0;
@@ -183,6 +185,29 @@ TEST_F(Cli, CellsTorus3DFromStdinMatchesLibrary) {
   ASSERT_EQ(r.status, 0) << r.err;
   const pdm::PowerDiagram<3> pd(pdm::PeriodicBox<3>(2.0), s.points);
   expect_matches_library(pd, r.out, slurp(dir / "facets.txt"));
+}
+
+/// --construction clipping: the library's ClippedPowerDiagram<3>, bit for bit
+/// (facets streamed in the order facets() keeps them), the same for 1 and 2
+/// threads, in a box and a torus.
+TEST_F(Cli, CellsClipping3DMatchesLibrary) {
+  const auto s = random_sites<3>(300, 0.0, 1.0, 0.002, 5);
+  const auto in = write("sites.txt", s.text);
+  const auto r1 = run("--threads 1 cells --dim 3 --domain box:0,1,0,1,0,1 --construction clipping --facets f1.txt " + in);
+  const auto r2 = run("cells --dim 3 --domain box:0,1,0,1,0,1 --construction clipping --threads 2 --facets f2.txt " + in);
+  ASSERT_EQ(r1.status, 0) << r1.err;
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  EXPECT_EQ(r1.out, r2.out);
+  EXPECT_EQ(slurp(dir / "f1.txt"), slurp(dir / "f2.txt"));
+  const pdm::ClippedPowerDiagram<3> pd(pdm::Box<3>(), s.points, s.weights);
+  expect_matches_library(pd, r1.out, slurp(dir / "f1.txt"));
+  const auto t = run("cells --dim 3 --domain torus:1 --construction clipping --facets ft.txt " + in);
+  ASSERT_EQ(t.status, 0) << t.err;
+  const pdm::ClippedPowerDiagram<3> torus(pdm::PeriodicBox<3>(1.0), s.points, s.weights);
+  expect_matches_library(torus, t.out, slurp(dir / "ft.txt"));
+  const auto bad = run("cells --dim 2 --domain box:0,1,0,1 --construction clipping " + in);
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.err.find("--dim 3"), std::string::npos) << bad.err;
 }
 
 // D = 4, 5: Σ V_i = |Ω| and Σ V_i b_i = ∫_Ω x = |Ω| · (box centre).
