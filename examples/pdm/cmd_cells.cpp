@@ -16,6 +16,18 @@ struct CellsOptions {
   std::string domain, input, output, facets, construction = "cgal";
 };
 
+/// One line per site: index, volume, centroid, neighbour count.
+template <class Diagram>
+void write_cells(const std::string& path, const Diagram& pd) {
+  OutputFile out(path);
+  RowWriter row(out.stream());
+  for (pdm::Index i = 0; i < pd.size(); ++i) {
+    row << i << pd.volume(i) << pd.centroid(i) << pd.neighbour_count(i);
+    row.end_row();
+  }
+  out.close();
+}
+
 /// The cells (and facets) of the 3D clipping construction: the facets are
 /// written batch by batch as the cells are built, never held together.
 void run_cells_clipped(const CellsOptions& opt) {
@@ -43,13 +55,7 @@ void run_cells_clipped(const CellsOptions& opt) {
     });
   });
   if (fout) fout->close();
-  OutputFile out(opt.output);
-  RowWriter row(out.stream());
-  for (pdm::Index i = 0; i < pd.size(); ++i) {
-    row << i << pd.volume(i) << pd.centroid(i) << pd.neighbour_count(i);
-    row.end_row();
-  }
-  out.close();
+  write_cells(opt.output, pd);
 }
 
 template <int D>
@@ -58,14 +64,7 @@ void run_cells(const CellsOptions& opt) {
   const auto table = read_sites(opt.input, D);
   const auto sites = table.points<D>();
   const auto pd = with_site_lines(table, [&] { return pdm::PowerDiagram<D>(domain, sites, table.weights); });
-
-  OutputFile out(opt.output);
-  RowWriter row(out.stream());
-  for (pdm::Index i = 0; i < pd.size(); ++i) {
-    row << i << pd.volume(i) << pd.centroid(i) << pd.neighbour_count(i);
-    row.end_row();
-  }
-  out.close();
+  write_cells(opt.output, pd);
 
   if (!opt.facets.empty()) {
     OutputFile fout(opt.facets);
