@@ -172,3 +172,74 @@ TEST(Masonry, BadInputIsRejected) {
   EXPECT_THROW(plan_density_loads(plan, std::vector<double>(2, 1.0)), invalid_input);
   EXPECT_THROW(plan_density_loads(plan, std::vector<double>(plan.size(), -1.0)), invalid_input);
 }
+
+// The interior point method on the normal equations against IPOPT (the
+// thesis's solver) on the same QPs: (7.21) from the circumcentric start and
+// (7.22) from its result, with anchored, free and holed boundaries. The
+// interior point method must converge by itself (no IPOPT fallback) to a
+// residual no larger than IPOPT's, in compression (to 1e-5 relative: on the
+// degenerate (7.22), whose feasible set has an empty interior, it stops at an
+// acceptable point, as IPOPT does).
+TEST(StressOptimization, InteriorPointMatchesIpopt) {
+  for (const Shape& shape : {hemisphere(6), dome_with_oculus(5), dome_with_doors(6), free_form_with_holes(5)}) {
+    StressModel m = model_of(shape);
+    const VectorXd loads = self_weight(m).evaluate(m.plan(), m.heights());
+    const double scale = max_load(m, loads);
+    StressOptions ipm, ipopt;
+    ipopt.qp.solver = QPSolver::ipopt;
+    StressState start = m.zero_state();
+    for (StressUnknowns which : {StressUnknowns::weights, StressUnknowns::holes}) {
+      if (which == StressUnknowns::holes && m.num_holes() == 0) continue;
+      const StressResult a = optimize_stress(m, loads, start, which, ipm);
+      const StressResult b = optimize_stress(m, loads, start, which, ipopt);
+      const std::string what = shape.name + (which == StressUnknowns::holes ? " (7.22)" : " (7.21)");
+      EXPECT_EQ(a.status.rfind("interior point: converged", 0), 0u) << what << ": " << a.status;
+      EXPECT_TRUE(b.solved) << what << ": " << b.status;
+      EXPECT_LE(a.residual.norm(), b.residual.norm() * (1 + 1e-5) + 1e-9 * scale) << what;
+      EXPECT_NEAR(a.residual.norm(), b.residual.norm(), 1e-3 * b.residual.norm() + 1e-7 * scale) << what;
+      expect_compression(m, a.state, 0, what);
+      start = a.state;
+    }
+  }
+}
+
+// Prescribed normal stress at free boundaries (7.4.4): τ is kept exactly and
+// the result is in equilibrium: balance (7.9) at every non-anchored vertex
+// and a divergence-free stress (7.16) at the free boundary vertices. The
+// prescribed values (one per free boundary edge, all different) are those of
+// a form found with τ free, scaled by 1.1: some equilibrium is reachable.
+TEST(FormFinding, PrescribedNormalStressIsKept) {
+  const Shape shape = dome_with_doors(6);
+  StressModel free_tau = model_of(shape);
+  const LoadModel loads = self_weight(free_tau);
+  const FormFindingResult reference = find_form(free_tau, loads);
+  ASSERT_TRUE(reference.converged);
+  StressModel m = model_of(shape);
+  ASSERT_GT(m.num_tau(), 2);
+  FormFindingOptions opt;
+  opt.stress.tau = NormalStress::prescribed;
+  opt.stress.prescribed_tau = 1.1 * reference.state.tau;
+  ASSERT_GT(opt.stress.prescribed_tau.maxCoeff(), opt.stress.prescribed_tau.minCoeff() + 1e-3);
+  const FormFindingResult f = find_form(m, loads, opt);
+  EXPECT_TRUE(f.converged) << f.message << " residual " << f.final_linf;
+  for (Index q = 0; q < m.num_tau(); ++q) EXPECT_EQ(f.state.tau[q], opt.stress.prescribed_tau[q]) << q;
+  expect_compression(m, f.state, 0, "prescribed tau");
+  const VectorXd final_loads = loads.evaluate(m.plan(), f.heights);
+  const VectorXd r = m.balance_residual(f.state, final_loads);
+  EXPECT_LE(r.cwiseAbs().maxCoeff(), 1e-6 * max_load(m, final_loads));
+  const VectorXd y = m.pack(f.state);
+  for (int axis : {0, 1}) {
+    const auto& [D, d] = m.divergence_map(axis);
+    const VectorXd divergence = D * y + d;
+    for (Index i = 0; i < m.num_vertices(); ++i)
+      if (m.has_balance(i) && m.plan().is_boundary_vertex(i)) {
+        EXPECT_NEAR(divergence[i], 0, 1e-9) << i;
+      }
+  }
+  FormFindingOptions negative = opt;
+  negative.stress.prescribed_tau[1] = -0.01;
+  StressModel again = model_of(shape);
+  EXPECT_THROW(find_form(again, loads, negative), invalid_input);
+  negative.stress.prescribed_tau = VectorXd::Constant(m.num_tau() - 1, 0.05);
+  EXPECT_THROW(find_form(again, loads, negative), invalid_input);
+}
