@@ -1,5 +1,5 @@
 // pdm masonry MESH [--anchored boundary|FILE] [--free FILE] [--load FILE]
-//         [--tau zero|free] [--margin M] [--max-iterations K]
+//         [--tau zero|free|VALUE|FILE] [--margin M] [--max-iterations K]
 //         -o OUT.off|.obj|.ply [--dual OUT.svg] [--stress OUT.txt] [--report OUT.json]
 //
 // Form finding of a self-supporting simplicial masonry structure (thesis
@@ -8,7 +8,9 @@
 
 #include <chrono>
 #include <fstream>
+#include <cmath>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "commands.hpp"
@@ -48,6 +50,55 @@ std::vector<pdm::masonry::Role> vertex_roles(const MasonryArgs& a, const pdm::ma
   return roles;
 }
 
+/// --tau VALUE|FILE (7.4.4, prescribed normal stress at free boundaries): one
+/// value for every free boundary edge, or `i j value` lines naming each
+/// boundary edge with a free endpoint once.
+pdm::masonry::VectorXd prescribed_tau(const std::string& arg, const pdm::masonry::StressModel& m) {
+  const auto& mesh = m.plan().mesh();
+  const pdm::Index nt = m.num_tau();
+  auto check = [&](double t, const std::string& where) {
+    if (!(t >= 0) || !std::isfinite(t))
+      throw user_error("--tau " + where + ": a normal stress must be finite and >= 0, got " + format_number(t));
+  };
+  double value = 0;
+  if (pdm::io::parse_double(arg, value)) {
+    check(value, arg);
+    return pdm::masonry::VectorXd::Constant(nt, value);
+  }
+  std::ifstream in(arg);
+  if (!in) throw user_error("--tau " + arg + ": not zero, free, a number or a readable file");
+  std::map<std::pair<pdm::Index, pdm::Index>, pdm::Index> slot;
+  for (pdm::Index q = 0; q < nt; ++q) {
+    const auto& ed = mesh.edge(m.tau_edges()[q]);
+    slot[std::minmax(ed[0], ed[1])] = q;
+  }
+  pdm::masonry::VectorXd tau = pdm::masonry::VectorXd::Constant(nt, -1);
+  std::string line;
+  for (int lineno = 1; std::getline(in, line); ++lineno) {
+    if (pdm::io::is_blank_or_comment(line)) continue;
+    const std::string where = arg + " line " + std::to_string(lineno);
+    const auto f = pdm::io::split_whitespace(line);
+    double i = 0, j = 0, t = 0;
+    if (f.size() != 3 || !pdm::io::parse_double(f[0], i) || !pdm::io::parse_double(f[1], j) ||
+        !pdm::io::parse_double(f[2], t) || i != std::floor(i) || j != std::floor(j))
+      throw user_error("--tau " + where + ": expected 'i j value', got '" + line + "'");
+    const auto it = slot.find(std::minmax(pdm::Index(i), pdm::Index(j)));
+    if (it == slot.end())
+      throw user_error("--tau " + where + ": " + std::string(f[0]) + " " + std::string(f[1]) +
+                       " is not a boundary edge with a free endpoint");
+    check(t, where);
+    if (tau[it->second] >= 0) throw user_error("--tau " + where + ": edge listed twice");
+    tau[it->second] = t;
+  }
+  for (pdm::Index q = 0; q < nt; ++q)
+    if (tau[q] < 0) {
+      const auto& ed = mesh.edge(m.tau_edges()[q]);
+      throw user_error("--tau " + arg + ": no value for the free boundary edge " + std::to_string(ed[0]) + " " +
+                       std::to_string(ed[1]));
+    }
+  return tau;
+}
+
 void write_stress(const std::string& path, const pdm::masonry::StressModel& m, const pdm::masonry::StressState& s) {
   std::ofstream out(path);
   if (!out) throw pdm::io_error("cannot write '" + path + "'");
@@ -73,6 +124,7 @@ nlohmann::json report_of(const pdm::masonry::FormFindingResult& f, const pdm::ma
   j["distance"] = {{"hausdorff", d.hausdorff}, {"l2", d.l2}, {"relative_to", "bounding-box diagonal"}};
   j["min_star"] = star.minCoeff();
   j["min_tau"] = f.state.tau.size() ? f.state.tau.minCoeff() : 0.0;
+  j["max_tau"] = f.state.tau.size() ? f.state.tau.maxCoeff() : 0.0;
   j["harmonic_coefficients"] = std::vector<double>(f.state.c.data(), f.state.c.data() + f.state.c.size());
   j["seconds"] = {{"stress", f.seconds_stress}, {"holes", f.seconds_holes}, {"shape", f.seconds_shape},
                   {"total", seconds_total}};
@@ -95,7 +147,14 @@ void run(const MasonryArgs& a) {
   }
   pdm::masonry::FormFindingOptions opt;
   opt.stress.margin = a.margin;
-  opt.stress.tau = a.tau == "zero" ? pdm::masonry::NormalStress::zero : pdm::masonry::NormalStress::free;
+  if (a.tau == "zero") {
+    opt.stress.tau = pdm::masonry::NormalStress::zero;
+  } else if (a.tau == "free") {
+    opt.stress.tau = pdm::masonry::NormalStress::free;
+  } else {
+    opt.stress.tau = pdm::masonry::NormalStress::prescribed;
+    opt.stress.prescribed_tau = prescribed_tau(a.tau, model);
+  }
   opt.max_iterations = a.max_iterations;
   const auto result = pdm::masonry::find_form(model, loads, opt);
   pdm::PointList<3> out = soup.positions;
@@ -125,14 +184,17 @@ void setup(CLI::App& app) {
       "Tag files: one vertex index per line (0-based). By default every boundary vertex is anchored;\n"
       "--anchored FILE anchors the listed ones and frees the other boundary vertices; --free FILE frees\n"
       "the listed ones. --load FILE: one plan load density per vertex (default: self weight).\n"
+      "--tau: the normal stress on boundary edges with a free endpoint: free (optimized, default), zero,\n"
+      "a value >= 0 for all of them, or a file of `i j value` lines naming each such edge once.\n"
       "Outputs: the optimized mesh (-o), the force diagram as SVG (--dual), the stress per edge as\n"
       "`i j star` lines (--stress), a JSON report (--report). Exit 1 if equilibrium is not reached.");
   sub->add_option("MESH", a->mesh, "input mesh")->required();
   sub->add_option("--anchored", a->anchored, "boundary, or a file of anchored vertices")->capture_default_str();
   sub->add_option("--free", a->free, "file of free boundary vertices");
   sub->add_option("--load", a->load, "file of vertex load densities");
-  sub->add_option("--tau", a->tau, "normal stress at free boundaries: free or zero")
-      ->check(CLI::IsMember({"zero", "free"}))
+  sub->add_option("--tau", a->tau,
+                  "normal stress at free boundaries: free (optimized), zero, a value >= 0 for every free boundary "
+                  "edge, or a file of 'i j value' lines, one per boundary edge with a free endpoint")
       ->capture_default_str();
   sub->add_option("--margin", a->margin, "lower bound of the stress star")->check(CLI::NonNegativeNumber);
   sub->add_option("--max-iterations", a->max_iterations, "form-finding iterations")
