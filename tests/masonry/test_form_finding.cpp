@@ -243,3 +243,35 @@ TEST(FormFinding, PrescribedNormalStressIsKept) {
   negative.stress.prescribed_tau = VectorXd::Constant(m.num_tau() - 1, 0.05);
   EXPECT_THROW(find_form(again, loads, negative), invalid_input);
 }
+
+// ODT smoothing of the plan (7.4.3, optional): on a jittered hemisphere plan
+// the ODT update improves the triangles (mean and worst quality
+// 4√3|t|/Σl²) and keeps the boundary; form finding with it still reaches
+// equilibrium in compression.
+TEST(FormFinding, OdtSmoothingImprovesThePlan) {
+  Shape shape = hemisphere(6);
+  const Plan original(shape.positions, shape.faces);
+  for (std::size_t i = 0; i < shape.positions.size(); ++i) {
+    if (original.is_boundary_vertex(Index(i))) continue;
+    const double angle = 2.39996 * double(i), amount = 0.35 / 6;  // golden-angle directions, 0.35 ring spacings
+    shape.positions[i][0] += amount * std::cos(angle);
+    shape.positions[i][1] += amount * std::sin(angle);
+  }
+  const Plan jittered(shape.positions, shape.faces);
+  const Plan smoothed(odt_smoothed_positions(jittered, 3), shape.faces);
+  const TriangleQuality before = triangle_quality(jittered), after = triangle_quality(smoothed);
+  EXPECT_GT(after.mean, before.mean + 0.01);
+  EXPECT_GT(after.min, before.min);
+  for (Index i = 0; i < jittered.size(); ++i) {
+    if (!jittered.is_boundary_vertex(i)) continue;
+    EXPECT_EQ(smoothed.u(i, 0), jittered.u(i, 0));
+    EXPECT_EQ(smoothed.u(i, 1), jittered.u(i, 1));
+  }
+  StressModel m = model_of(shape);
+  FormFindingOptions opt;
+  opt.odt_iterations = 2;
+  const FormFindingResult f = find_form(m, self_weight(m), opt);
+  EXPECT_TRUE(f.converged) << f.message << " residual " << f.final_linf;
+  expect_compression(m, f.state, 0, "odt");
+  EXPECT_GT(triangle_quality(m.plan()).mean, before.mean);
+}

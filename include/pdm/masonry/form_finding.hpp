@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "pdm/masonry/odt.hpp"
 #include "pdm/masonry/shape_optimization.hpp"
 #include "pdm/masonry/stress_optimization.hpp"
 
@@ -26,6 +27,13 @@ struct FormFindingOptions {
   double tolerance = 1e-6;
   bool optimize_holes = true;  ///< false: c stays 0 (for comparisons)
   bool optimize_shape = true;  ///< false: stress optimization only
+  /// ODT smoothing of the plan (7.4.3, optional; odt.hpp): the shape steps
+  /// of the first `odt_iterations` iterations are each followed by one ODT
+  /// sweep of the interior plan positions; the model is rebuilt on the
+  /// smoothed plan (a self weight on its circumcentric cells) and the next
+  /// stress phase starts afresh. Later iterations keep the plan, so that
+  /// the equilibrium criterion can be met.
+  int odt_iterations = 0;
 };
 
 struct FormFindingResult {
@@ -71,18 +79,24 @@ inline StressState find_best_force_diagram(const StressModel& m, const VectorXd&
   return s;
 }
 
-inline FormFindingResult find_form(StressModel& m, const LoadModel& loads, const FormFindingOptions& opt = {}) {
+/// Algorithm 3 from the heights of `m`; `m` ends with the result's heights
+/// (and, with ODT sweeps, its smoothed plan).
+inline FormFindingResult find_form(StressModel& m, const LoadModel& input_loads, const FormFindingOptions& opt = {}) {
   FormFindingResult out;
+  LoadModel loads = input_loads;
+  bool new_plan = false;
   StressState s = m.zero_state();
   VectorXd m_i = loads.evaluate(m.plan(), m.heights());
   auto relative = [&](const StressState& st) { return form_detail::relative_norms(m, m.balance_residual(st, m_i), m_i); };
   for (int it = 0; it < opt.max_iterations; ++it) {
     out.iterations = it + 1;
-    if (it > 0 && relative(s).linf <= opt.tolerance) {  // the shape step reached equilibrium
+    if (it > 0 && !new_plan && relative(s).linf <= opt.tolerance) {  // the shape step reached equilibrium
       out.converged = true;
       break;
     }
-    s = find_best_force_diagram(m, m_i, s, it == 0, opt, out);
+    // on a new (smoothed) plan the last dual need not be compressive: start afresh
+    s = find_best_force_diagram(m, m_i, s, it == 0 || new_plan, opt, out);
+    new_plan = false;
     const auto nr = relative(s);
     if (it == 0) out.initial_linf = nr.linf, out.initial_l2 = nr.l2;  // the input's best force diagram
     out.history.push_back(nr.linf);
@@ -96,6 +110,12 @@ inline FormFindingResult find_form(StressModel& m, const LoadModel& loads, const
     const ShapeResult z = optimize_shape(m, s, loads, so);
     out.seconds_shape += z.seconds;
     m.set_heights(z.heights);
+    if (it < opt.odt_iterations) {
+      const auto& faces = m.plan().mesh().faces();
+      m = StressModel(Plan(odt_smoothed_positions(m.plan(), 1), {faces.begin(), faces.end()}), m.roles());
+      if (loads.self_weight) loads.corner_areas = circumcentric_corner_areas(m.plan());
+      new_plan = true;
+    }
     m_i = loads.evaluate(m.plan(), m.heights());
   }
   out.heights = m.heights();
