@@ -51,7 +51,7 @@ struct QPOptions {
   QPSolver solver = QPSolver::interior_point;
   /// interior point: when it stalls, it returns the best iterate whose
   /// residuals (relative) and μ are below these, or fails
-  double acceptable_tolerance = 1e-8, acceptable_mu = 1e-8;
+  double acceptable_tolerance = 1e-6, acceptable_mu = 1e-8;  // IPOPT: acceptable_tol = 1e-6
 };
 
 struct QPResult {
