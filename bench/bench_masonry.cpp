@@ -2,7 +2,9 @@
 // sizes of thesis Fig. 7.7 (310 to 5951 vertices), 10^4 and 10^5: hemisphere
 // (self weight, anchored boundary) on ring meshes of 1 + 3K(K+1) vertices.
 // Second argument: the QP solver, 0 = interior point on CHOLMOD normal
-// equations (default), 1 = IPOPT (MUMPS).
+// equations (default), 1 = IPOPT (MUMPS). Third argument of BM_FormFinding:
+// the shape step, 0 = Ceres (default, 30 iterations), 1 = damped linear
+// (100 iterations).
 #include <benchmark/benchmark.h>
 
 #include "pdm/masonry/form_finding.hpp"
@@ -45,6 +47,7 @@ void BM_FormFinding(benchmark::State& state) {
     loads.corner_areas = circumcentric_corner_areas(m.plan());
     FormFindingOptions options;
     options.stress = options_of(state);
+    if (state.range(2) == 1) options.shape.step = ShapeStep::damped_linear, options.max_iterations = 100;
     const FormFindingResult f = find_form(m, loads, options);
     iterations = f.iterations;
     residual = f.final_linf;
@@ -63,7 +66,7 @@ BENCHMARK(BM_StressOptimization)
     ->ArgsProduct({{10, 20, 31, 44, 57, 182}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FormFinding)
-    ->ArgsProduct({{10, 20, 31, 44, 57, 182}, {0, 1}})
+    ->ArgsProduct({{10, 20, 31, 44, 57, 182}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_MAIN();

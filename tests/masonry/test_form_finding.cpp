@@ -79,6 +79,30 @@ TEST(FormFinding, HemisphereBecomesPureCompression) {
   EXPECT_LT(moved, 0.5);
 }
 
+// At 1261 vertices the optimized stress has an active set (zero ⋆^σ) that
+// makes the fixed-stress height system singular; the damped linear shape
+// step still reaches the criterion, checked here on a residual recomputed
+// from the returned heights and stress.
+TEST(FormFinding, LargerHemisphereConvergesWithTheDampedLinearStep) {
+  const Shape shape = hemisphere(20);
+  StressModel m = model_of(shape);
+  ASSERT_EQ(m.num_vertices(), 1261);
+  const LoadModel loads = self_weight(m);
+  FormFindingOptions opt;
+  opt.shape.step = ShapeStep::damped_linear;
+  opt.max_iterations = 60;
+  const FormFindingResult f = find_form(m, loads, opt);
+  EXPECT_TRUE(f.converged) << f.message << " residual " << f.final_linf;
+  const VectorXd final_loads = loads.evaluate(m.plan(), f.heights);
+  const VectorXd r = m.balance_residual(f.state, final_loads);
+  EXPECT_LE(r.cwiseAbs().maxCoeff(), 1e-6 * max_load(m, final_loads));
+  expect_compression(m, f.state, 0, "hemisphere 1261");
+  double moved = 0;
+  for (Index i = 0; i < m.num_vertices(); ++i) moved = std::max(moved, std::abs(f.heights[i] - shape.positions[i][2]));
+  EXPECT_GT(moved, 1e-3);
+  EXPECT_LT(moved, 0.5);
+}
+
 TEST(FormFinding, CompressionMarginIsMet) {
   const Shape shape = hemisphere(5);
   StressModel m = model_of(shape);

@@ -16,7 +16,10 @@
 #include <ceres/ceres.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
 
+#include <Eigen/SparseCholesky>
+
 #include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include "pdm/masonry/loads.hpp"
@@ -24,9 +27,18 @@
 
 namespace pdm::masonry {
 
+/// ceres: the proximal least squares above. damped_linear: one linear
+/// least-squares step with the loads frozen at z^k,
+///   min ‖d1ᵀ⋆d0 (z^k + δz) − m(z^k)‖² + (μ Δ̄)² ‖δz‖²,  μ = damping · min(1, ‖r^k‖∞ / damping_scale),
+/// Δ̄ the mean diagonal of d1ᵀ⋆d0: well posed when ⋆^σ has zeros (the
+/// fixed-stress system is then singular); see docs/benchmarks.md (masonry).
+enum class ShapeStep { ceres, damped_linear };
+
 struct ShapeOptions {
   double proximal = 0.1;  ///< β (divided by 4 at every iteration of Algorithm 3)
   int max_iterations = 20;
+  ShapeStep step = ShapeStep::ceres;
+  double damping = 0.05, damping_scale = 0.1;  ///< μ of damped_linear (relative L∞ residual scale)
 };
 
 /// Loads: the self weight (heights-dependent) or a fixed map m_i.
@@ -128,9 +140,60 @@ struct ShapeResult {
   int iterations = 0;
 };
 
+namespace shape_detail {
+
+/// The damped linear step (ShapeStep::damped_linear) from the heights of `m`.
+inline std::vector<double> damped_linear_heights(const StressModel& m, const StressState& s, const LoadModel& loads,
+                                                 const ShapeOptions& opt) {
+  const Index n = m.num_vertices();
+  std::vector<double> z = m.heights();
+  const VectorXd current_loads = loads.evaluate(m.plan(), z);
+  const VectorXd r = m.balance_residual(s, current_loads);
+  std::vector<Index> unknown(n, -1);
+  Index nu = 0;
+  double scale = 0, linf = 0;
+  for (Index i = 0; i < n; ++i)
+    if (m.has_balance(i)) unknown[i] = nu++, scale = std::max(scale, std::abs(current_loads[i])), linf = std::max(linf, std::abs(r[i]));
+  if (nu == 0) return z;
+  if (scale == 0) scale = 1;
+  const auto stencils = build_stencils(m, s, loads, 1.0);
+  double mean_diag = 0;
+  std::vector<Eigen::Triplet<double>> t;
+  VectorXd rhs(nu);
+  for (Index i = 0; i < n; ++i) {
+    if (unknown[i] < 0) continue;
+    mean_diag += std::abs(stencils[i].coefficient[0]);
+    for (std::size_t k = 0; k < stencils[i].vertices.size(); ++k)
+      if (unknown[stencils[i].vertices[k]] >= 0) t.emplace_back(unknown[i], unknown[stencils[i].vertices[k]], stencils[i].coefficient[k]);
+    rhs[unknown[i]] = -r[i];
+  }
+  mean_diag /= double(nu);
+  SparseMatrix J(nu, nu);
+  J.setFromTriplets(t.begin(), t.end());
+  const double mu = opt.damping * std::min(1.0, linf / scale / opt.damping_scale) * mean_diag;
+  SparseMatrix N = SparseMatrix(J.transpose()) * J;
+  for (Index k = 0; k < nu; ++k) N.coeffRef(k, k) += mu * mu;
+  const Eigen::SimplicialLDLT<SparseMatrix> factor(N);
+  if (factor.info() != Eigen::Success) return z;
+  const VectorXd dz = factor.solve(J.transpose() * rhs);
+  for (Index i = 0; i < n; ++i)
+    if (unknown[i] >= 0) z[i] += dz[unknown[i]];
+  return z;
+}
+
+}  // namespace shape_detail
+
 /// One shape optimization step from the current heights of `m`.
 inline ShapeResult optimize_shape(const StressModel& m, const StressState& s, const LoadModel& loads,
                                   const ShapeOptions& opt = {}) {
+  if (opt.step == ShapeStep::damped_linear) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ShapeResult out;
+    out.heights = shape_detail::damped_linear_heights(m, s, loads, opt);
+    out.iterations = 1;
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
   const Index n = m.num_vertices();
   std::vector<double> z = m.heights();
   const VectorXd current_loads = loads.evaluate(m.plan(), z);
