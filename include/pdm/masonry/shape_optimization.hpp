@@ -38,7 +38,7 @@ struct ShapeOptions {
   double proximal = 0.1;  ///< β (divided by 4 at every iteration of Algorithm 3)
   int max_iterations = 20;
   ShapeStep step = ShapeStep::ceres;
-  double damping = 0.05, damping_scale = 0.1;  ///< μ of damped_linear (relative L∞ residual scale)
+  double damping = 0.1, damping_scale = 0.3;  ///< μ of damped_linear (relative L∞ residual scale)
 };
 
 /// Loads: the self weight (heights-dependent) or a fixed map m_i.
