@@ -217,7 +217,11 @@ TEST(StressOptimization, InteriorPointMatchesIpopt) {
       const StressResult a = optimize_stress(m, loads, start, which, ipm);
       const StressResult b = optimize_stress(m, loads, start, which, ipopt);
       const std::string what = shape.name + (which == StressUnknowns::holes ? " (7.22)" : " (7.21)");
-      EXPECT_EQ(a.status.rfind("interior point: converged", 0), 0u) << what << ": " << a.status;
+      // the interior point itself, not IPOPT as its fallback: converged, or at
+      // an acceptable point where progress stalled (said so in the status)
+      EXPECT_TRUE(a.status == "interior point: converged" ||
+                  a.status == "interior point: solved to an acceptable level (progress stalled)")
+          << what << ": " << a.status;
       EXPECT_TRUE(b.solved) << what << ": " << b.status;
       EXPECT_LE(a.residual.norm(), b.residual.norm() * (1 + 1e-5) + 1e-9 * scale) << what;
       EXPECT_NEAR(a.residual.norm(), b.residual.norm(), 1e-3 * b.residual.norm() + 1e-7 * scale) << what;

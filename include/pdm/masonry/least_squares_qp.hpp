@@ -189,6 +189,9 @@ inline double step_to_boundary(const Eigen::VectorXd& v, const Eigen::VectorXd& 
   return alpha;
 }
 
+/// How qp_detail::interior_point ended.
+enum class InteriorPointExit { failed, converged, acceptable };
+
 /// Mehrotra's predictor-corrector primal-dual interior point method. With
 /// slacks s = G̃x - g̃ >= 0, their multipliers z >= 0 and y for E x = e, each
 /// Newton step solves the normal equations
@@ -197,8 +200,10 @@ inline double step_to_boundary(const Eigen::VectorXd& v, const Eigen::VectorXd& 
 /// fixed, so its ordering is computed once), the equalities through their
 /// dense Schur complement E K⁻¹ Eᵀ (E has two rows per free boundary vertex).
 /// Stops when the scaled dual, primal and equality residuals and μ = sᵀz/p
-/// are all below the tolerance; false if it does not get there.
-inline bool interior_point(const LeastSquaresQP& qp, const QPOptions& options, Eigen::VectorXd& x_out, int& iterations) {
+/// are all below the tolerance (converged), or, when progress stalls, at the
+/// best iterate within the acceptable tolerances (acceptable); else failed.
+inline InteriorPointExit interior_point(const LeastSquaresQP& qp, const QPOptions& options, Eigen::VectorXd& x_out,
+                                        int& iterations) {
   using Vector = Eigen::VectorXd;
   using Sparse = Eigen::SparseMatrix<double>;
   const Eigen::Index n = qp.A.cols(), me = qp.E.rows();
@@ -250,10 +255,10 @@ inline bool interior_point(const LeastSquaresQP& qp, const QPOptions& options, E
       std::fprintf(stderr, "ipm %3d  error %.3e  mu %.3e  dual %.3e  primal %.3e  equality %.3e  (n %d, p %d, me %d)\n",
                    iterations, error, mu, rd.lpNorm<Eigen::Infinity>(), p ? rp.lpNorm<Eigen::Infinity>() : 0.0,
                    me ? re.lpNorm<Eigen::Infinity>() : 0.0, int(n), int(p), int(me));
-    if (!std::isfinite(error)) return false;
+    if (!std::isfinite(error)) return InteriorPointExit::failed;
     if (error <= options.tolerance) {
       x_out = x;
-      return true;
+      return InteriorPointExit::converged;
     }
     if (error < 0.5 * best_error) best_error = error, best_iteration = iterations;
     if (infeasibility <= options.acceptable_tolerance && mu <= options.acceptable_mu && error < acceptable_error)
@@ -263,9 +268,9 @@ inline bool interior_point(const LeastSquaresQP& qp, const QPOptions& options, E
     // and a feasible set with an empty interior, as when only c moves in
     // (7.22) and ⋆ >= 0 holds with equality, lets μ go no further)
     if (iterations - best_iteration >= 3) {
-      if (acceptable_x.size() == 0) return false;
+      if (acceptable_x.size() == 0) return InteriorPointExit::failed;
       x_out = acceptable_x;
-      return true;
+      return InteriorPointExit::acceptable;
     }
     const Vector d = z.cwiseQuotient(s);
     const Sparse K = H + Sparse(Gt * d.asDiagonal() * G);
@@ -273,7 +278,7 @@ inline bool interior_point(const LeastSquaresQP& qp, const QPOptions& options, E
     double shift = 0;
     while (!factor.factorize(shifted)) {  // round-off: a small diagonal shift
       const double next = shift == 0 ? 1e-14 * K.diagonal().maxCoeff() : 100 * shift;
-      if (next > 1e-6 * K.diagonal().maxCoeff()) return false;
+      if (next > 1e-6 * K.diagonal().maxCoeff()) return InteriorPointExit::failed;
       shifted += (next - shift) * eye;
       shift = next;
     }
@@ -325,7 +330,7 @@ inline bool interior_point(const LeastSquaresQP& qp, const QPOptions& options, E
     z += alpha * dz;
     if (me) y += alpha * dy;
   }
-  return false;
+  return InteriorPointExit::failed;
 }
 
 /// Rows of G (and bounds) within `slack` of being violated at x, as equality rows.
@@ -424,9 +429,12 @@ inline QPResult solve_least_squares_qp(const LeastSquaresQP& qp, const QPOptions
   QPResult result;
   std::string fallback;
   if (options.solver == QPSolver::interior_point) {
-    if (qp_detail::interior_point(qp, options, result.x, result.iterations)) {
+    if (const auto exit = qp_detail::interior_point(qp, options, result.x, result.iterations);
+        exit != qp_detail::InteriorPointExit::failed) {
       result.solved = true;
-      result.status = "interior point: converged";
+      result.status = exit == qp_detail::InteriorPointExit::converged
+                          ? "interior point: converged"
+                          : "interior point: solved to an acceptable level (progress stalled)";
       result.polished = qp_detail::polish(qp, result.x);
       return result;
     }
