@@ -12,6 +12,7 @@
 #include <cmath>
 #include <vector>
 
+#include "pdm/core/flag_measures.hpp"
 #include "pdm/masonry/plan.hpp"
 
 namespace pdm::masonry {
@@ -48,17 +49,14 @@ inline PointList<3, double> odt_smoothed_positions(const Plan& plan, int sweeps)
     const Vec<2, double> a = p[t[1]] - p[t[0]], b = p[t[2]] - p[t[0]];
     return 0.5 * (a[0] * b[1] - a[1] * b[0]);
   };
+  const std::vector<double> no_weights(std::size_t(n), 0.0);
   for (int sweep = 0; sweep < sweeps; ++sweep) {
     std::vector<Vec<2, double>> sum(n, Vec<2, double>::Zero());
     std::vector<double> weight(n, 0);
     for (Index f = 0; f < mesh.num_faces(); ++f) {
       const auto& t = mesh.face(f);
       const double area = signed_area(u, t);
-      const Vec<2, double> a = u[t[1]] - u[t[0]], b = u[t[2]] - u[t[0]];
-      const double d = 2 * (a[0] * b[1] - a[1] * b[0]);
-      const Vec<2, double> centre =
-          u[t[0]] + Vec<2, double>(b[1] * a.squaredNorm() - a[1] * b.squaredNorm(),
-                                   a[0] * b.squaredNorm() - b[0] * a.squaredNorm()) / d;
+      const Vec<2, double> centre = weighted_circumcenter<2, 2, double>(t, u, no_weights);  // (2.3), w = 0
       for (Index v : t) sum[v] += area * centre, weight[v] += area;
     }
     std::vector<Vec<2, double>> next = u;
