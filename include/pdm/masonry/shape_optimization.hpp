@@ -16,14 +16,14 @@
 #include <ceres/ceres.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
 
-#include <Eigen/SparseCholesky>
-
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "pdm/masonry/loads.hpp"
 #include "pdm/masonry/stress_model.hpp"
+#include "pdm/solvers/spd_solver.hpp"
 
 namespace pdm::masonry {
 
@@ -154,7 +154,7 @@ inline std::vector<double> damped_linear_heights(const StressModel& m, const Str
   double scale = 0, linf = 0;
   for (Index i = 0; i < n; ++i)
     if (m.has_balance(i)) unknown[i] = nu++, scale = std::max(scale, std::abs(current_loads[i])), linf = std::max(linf, std::abs(r[i]));
-  if (nu == 0) return z;
+  if (nu == 0 || linf == 0) return z;  // nothing to balance (μ would be 0)
   if (scale == 0) scale = 1;
   const auto stencils = build_stencils(m, s, loads, 1.0);
   double mean_diag = 0;
@@ -173,8 +173,11 @@ inline std::vector<double> damped_linear_heights(const StressModel& m, const Str
   const double mu = opt.damping * std::min(1.0, linf / scale / opt.damping_scale) * mean_diag;
   SparseMatrix N = SparseMatrix(J.transpose()) * J;
   for (Index k = 0; k < nu; ++k) N.coeffRef(k, k) += mu * mu;
-  const Eigen::SimplicialLDLT<SparseMatrix> factor(N);
-  if (factor.info() != Eigen::Success) return z;
+  N.makeCompressed();
+  SpdSolver<double> factor;
+  if (!factor.factorize(N))
+    throw numerical_error("optimize_shape: the damped height system is not positive definite (damping " +
+                          std::to_string(mu) + ")");
   const VectorXd dz = factor.solve(J.transpose() * rhs);
   for (Index i = 0; i < n; ++i)
     if (unknown[i] >= 0) z[i] += dz[unknown[i]];
